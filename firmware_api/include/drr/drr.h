@@ -1,0 +1,212 @@
+/*
+ * drr.h - Digitally Reconstructed Radiographs in fixed memory.
+ *
+ * The whole public surface of the library, pure C99. A positioning controller links it to
+ * render DRRs of a planning CT at candidate poses.
+ *
+ * Life cycle
+ *   1. Fill a drr_config with what the scene needs, ask drr_context_size() for the bytes.
+ *   2. Hand that much memory, 64-byte aligned, to drr_context_init(). The library places all of
+ *      its state in it and warms up its thread team. The memory stays the caller's: free it after
+ *      the last call, there is no destroy function.
+ *   3. drr_set_volume() once per CT, drr_set_view() once per imager.
+ *   4. drr_render() as often as needed. From init on, no call allocates memory, takes a lock,
+ *      makes a system call or throws; each call's cost follows from the configuration.
+ *
+ * Threads
+ *   The thread count is fixed at init. Call the library from the thread that called
+ *   drr_context_init() (the OpenMP team is bound to it), and from one thread at a time per
+ *   context. Every image is bitwise identical for any thread count.
+ *
+ * Errors
+ *   Every call returns a drr_status: DRR_OK (0) or a negative code. A failing call changes no
+ *   output and no state. Status values are never renumbered.
+ *
+ * Frames and units (see README.md, "Conventions")
+ *   Lengths in mm, angles in degrees. CT frame: voxel (i, j, k) is centred at
+ *   origin + (i*sx, j*sy, k*sz); memory order i fastest. Room frame: isocentre at the origin.
+ *   A pose maps CT to room: x_room = R * (x_ct - c) + t with R = Rz(rz) * Ry(ry) * Rx(rx) and c
+ *   the isocentre given in CT coordinates to drr_set_volume(). A DRR pixel is the line integral
+ *   of the attenuation mu (per mm) from the source to the pixel centre: dimensionless.
+ */
+#ifndef DRR_DRR_H
+#define DRR_DRR_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define DRR_VERSION_MAJOR 0
+#define DRR_VERSION_MINOR 1
+#define DRR_VERSION_PATCH 0
+/* MAJOR * 10000 + MINOR * 100 + PATCH, as drr_version_number() returns it. */
+#define DRR_VERSION_NUMBER (DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH)
+
+/* Byte alignment that drr_context_init() requires of its memory. */
+#define DRR_CONTEXT_ALIGNMENT 64
+/* Largest thread count a configuration may ask for. */
+#define DRR_MAX_THREADS 256
+/* Largest number of views (imagers) a configuration may ask for. */
+#define DRR_MAX_VIEWS 64
+/* Largest detector side, in pixels. */
+#define DRR_MAX_DETECTOR_PIXELS 16384
+
+#if defined(__GNUC__) || defined(__clang__)
+#define DRR_NODISCARD __attribute__((warn_unused_result))
+#else
+#define DRR_NODISCARD
+#endif
+
+/* Result of every call. 0 is success, failures are negative; values are never renumbered. */
+typedef int32_t drr_status;
+#define DRR_OK 0
+#define DRR_ERR_ARGUMENT (-1)    /* NULL pointer, zero or negative size, unknown enum value, wrong struct_size */
+#define DRR_ERR_MEMORY (-2)      /* a buffer is smaller than the call needs */
+#define DRR_ERR_ALIGNMENT (-3)   /* context memory not DRR_CONTEXT_ALIGNMENT-byte aligned */
+#define DRR_ERR_STATE (-4)       /* call out of order: no context, no volume, or the view was never set */
+#define DRR_ERR_RANGE (-5)       /* pose outside what a slab or the search space covers */
+#define DRR_ERR_FORMAT (-6)      /* a slab or blob that is not valid */
+#define DRR_ERR_MISMATCH (-7)    /* valid, but made for another CT or geometry */
+#define DRR_ERR_UNSUPPORTED (-8) /* feature compiled out, or not in the configuration's features */
+#define DRR_ERR_NOT_FINITE (-9)  /* NaN or infinity in an input (a number or a voxel) */
+#define DRR_ERR_GEOMETRY (-10)   /* degenerate geometry: detector axes not unit or not orthogonal,
+                                    source on the detector plane */
+#define DRR_ERR_CAPACITY (-11)   /* more than the configuration planned for: view index, detector size */
+#define DRR_ERR_INTERNAL (-12)   /* a defect of the library; please report it */
+
+/* Feature bits of drr_config.features: what the scene needs. */
+#define DRR_FEATURE_SIDDON (1u << 0)    /* exact ray casting */
+#define DRR_FEATURE_TRILINEAR (1u << 1) /* fixed-step trilinear ray casting */
+
+/* Rendering methods of drr_render(). */
+#define DRR_METHOD_SIDDON 1    /* exact radiological path (Siddon, incremental form of Jacobs et al.) */
+#define DRR_METHOD_TRILINEAR 2 /* fixed-step trilinear sampling, midpoint rule */
+
+/* Voxel types of drr_volume.voxel_type. */
+#define DRR_VOXEL_I16_HU 1 /* int16 Hounsfield units; mu = mu_water * max(0, 1 + HU / 1000) */
+#define DRR_VOXEL_F32_MU 2 /* float32 attenuation per mm, used as is (finite, >= 0) */
+
+/*
+ * What a context must hold. Zero-initialise, then set the fields; sizes are upper bounds that
+ * the context reserves room for.
+ */
+typedef struct drr_config {
+    uint32_t struct_size;      /* in: sizeof(drr_config), so that old and new callers are told apart */
+    int32_t threads;           /* in: worker threads, 1..DRR_MAX_THREADS, fixed for the context's life */
+    int32_t max_views;         /* in: number of views, 1..DRR_MAX_VIEWS; view indices are 0..max_views-1 */
+    int32_t max_cols;          /* in: largest detector width in pixels, 1..DRR_MAX_DETECTOR_PIXELS */
+    int32_t max_rows;          /* in: largest detector height in pixels, 1..DRR_MAX_DETECTOR_PIXELS */
+    uint32_t features;         /* in: DRR_FEATURE_* bits, at least one; methods outside it are refused */
+    double trilinear_step_mm;  /* in: trilinear sampling step along the ray in mm; 0 = the volume's
+                                  smallest voxel spacing; else finite and > 0 */
+} drr_config;
+
+/* A CT volume. The voxels are borrowed: they must stay valid and unchanged while the context
+ * uses them (until the next drr_set_volume() or the end of the context). */
+typedef struct drr_volume {
+    int32_t dims[3];           /* in: voxels along i, j, k, each >= 1 */
+    double spacing_mm[3];      /* in: voxel size along i, j, k, finite and > 0 */
+    double origin_mm[3];       /* in: CT-frame centre of voxel (0, 0, 0), finite */
+    int32_t voxel_type;        /* in: DRR_VOXEL_I16_HU or DRR_VOXEL_F32_MU */
+    const void *voxels;        /* in: dims[0]*dims[1]*dims[2] voxels of voxel_type, i fastest,
+                                  aligned for the type; borrowed, see above */
+    double mu_water_per_mm;    /* in: mu of water for the HU conversion and the air threshold;
+                                  0 = 0.02 per mm; else finite and > 0 */
+    double air_threshold_hu;   /* in: voxels whose mu is at or below the mu of this HU value are
+                                  air: rays are clipped to the tight box of the others, found once.
+                                  0 = -900 HU; -1000 (or less) leaves out only voxels of exactly
+                                  zero mu, so images are exactly those of the whole volume. */
+} drr_volume;
+
+/* One imager, in the room frame. Pixel (a, b) is centred at
+ * detector_center + (a - (cols-1)/2) * pixel_mm[0] * detector_u + (b - (rows-1)/2) * pixel_mm[1] * detector_v. */
+typedef struct drr_view {
+    double source_mm[3];          /* in: X-ray source point, finite */
+    double detector_center_mm[3]; /* in: centre of the detector, finite, not in the source's plane */
+    double detector_u[3];         /* in: unit vector along a row (column index increasing) */
+    double detector_v[3];         /* in: unit vector along a column (row index increasing), orthogonal to u */
+    double pixel_mm[2];           /* in: pixel pitch along u and v, finite and > 0 */
+    int32_t cols;                 /* in: pixels along u, 1..max_cols */
+    int32_t rows;                 /* in: pixels along v, 1..max_rows */
+} drr_view;
+
+/* Rigid pose of the CT in the room: rotations in degrees about the fixed room axes (x first,
+ * then y, then z), translation in mm, applied after the isocentre is moved to the origin. */
+typedef struct drr_pose {
+    double rx_deg, ry_deg, rz_deg;
+    double tx_mm, ty_mm, tz_mm;
+} drr_pose;
+
+/* Opaque context: lives in the memory given to drr_context_init(). It holds no pointers into
+ * itself, so a context may be copied bytewise to another 64-byte aligned buffer of the same size
+ * (the copy then needs its own thread warm-up: call drr_context_init() on it instead, if in doubt). */
+typedef struct drr_context drr_context;
+
+/* Name of a status ("DRR_ERR_RANGE: ..."), a static string; never NULL, also for unknown values. */
+const char *drr_status_string(drr_status status);
+
+/* Version of the linked library, MAJOR * 10000 + MINOR * 100 + PATCH (compare with DRR_VERSION_NUMBER). */
+uint32_t drr_version_number(void);
+
+/*
+ * Exact bytes of context memory for a configuration, or 0 when the configuration is invalid
+ * (drr_context_init() then says why). cfg: in, read only during the call.
+ */
+size_t drr_context_size(const drr_config *cfg);
+
+/*
+ * Places a context in caller memory and starts its thread team.
+ *   memory: in/out, `bytes` bytes aligned to DRR_CONTEXT_ALIGNMENT; owned by the caller, must
+ *           outlive every use of the context; the library never frees it.
+ *   bytes:  size of memory, at least drr_context_size(cfg) (else DRR_ERR_MEMORY).
+ *   cfg:    in, copied; the caller may discard it after the call.
+ *   out:    out, the context (which points into memory); written only on success.
+ * The only call that may allocate (inside the OpenMP runtime, when it first starts threads).
+ */
+DRR_NODISCARD drr_status drr_context_init(void *memory, size_t bytes, const drr_config *cfg, drr_context **out);
+
+/*
+ * Sets the CT: checks it (every voxel finite, mu >= 0) and finds, once, the tight box of
+ * non-air voxels. The voxels stay borrowed (see drr_volume). Replaces any earlier volume.
+ *   ctx:             in/out.
+ *   volume:          in, read during the call; volume->voxels borrowed afterwards.
+ *   isocenter_ct_mm: in, 3 finite doubles: the CT point that the plan puts at the room's isocentre.
+ * Costs one pass over the voxels.
+ */
+DRR_NODISCARD drr_status drr_set_volume(drr_context *ctx, const drr_volume *volume, const double isocenter_ct_mm[3]);
+
+/*
+ * Sets view `index` (0..max_views-1). The view is checked (finite, unit and orthogonal detector
+ * axes within 1e-6, source off the detector plane, size within max_cols x max_rows) and copied.
+ */
+DRR_NODISCARD drr_status drr_set_view(drr_context *ctx, int32_t index, const drr_view *view);
+
+/*
+ * Fills a view from the gantry shorthand: source SAD * (sin g, 0, cos g), detector centre
+ * -(SID - SAD) * (sin g, 0, cos g), u = (cos g, 0, -sin g), v = (0, -1, 0), square pixels.
+ *   sad_mm: source to isocentre, > 0. sid_mm: source to detector, > 0.
+ *   gantry_deg: finite. cols, rows: >= 1. pixel_mm: > 0. out: written only on success.
+ */
+DRR_NODISCARD drr_status drr_view_from_gantry(double sad_mm, double sid_mm, double gantry_deg, int32_t cols,
+                                              int32_t rows, double pixel_mm, drr_view *out);
+
+/*
+ * Renders the DRR of view `view` with the CT at `pose`.
+ *   method:    DRR_METHOD_SIDDON or DRR_METHOD_TRILINEAR, which must be in the configuration's features.
+ *   pose:      in, finite.
+ *   image:     out, cols * rows floats of that view, row-major (column index fastest, row 0 first),
+ *              float-aligned; untouched unless the call returns DRR_OK.
+ *   image_len: number of floats at image, at least cols * rows (else DRR_ERR_MEMORY).
+ * Cost: one ray per pixel, proportional to the voxels each ray crosses inside the non-air box.
+ */
+DRR_NODISCARD drr_status drr_render(drr_context *ctx, int32_t view, int32_t method, const drr_pose *pose, float *image,
+                                    size_t image_len);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* DRR_DRR_H */

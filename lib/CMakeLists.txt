@@ -1,0 +1,17 @@
+# The core: no I/O, no allocation after init, no exceptions (built without them, so none can
+# leave it). Depends on Eigen and OpenMP alone.
+add_library(drr_core STATIC
+  core/context.cpp
+  core/geometry.cpp
+  core/planner.cpp
+  core/render.cpp
+  core/siddon.cpp
+  core/threads.cpp
+  core/trilinear.cpp
+  core/volume.cpp)
+target_include_directories(drr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(drr_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+target_compile_options(drr_core PRIVATE -fno-exceptions -fno-rtti)
+# Eigen must not allocate behind our back: fixed-size types only, enforced.
+target_compile_definitions(drr_core PUBLIC EIGEN_NO_MALLOC EIGEN_NO_DEBUG)
+set_target_properties(drr_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,0 +1,89 @@
+#include "context.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <new>
+
+#include "geometry.hpp"
+#include "render.hpp"
+#include "threads.hpp"
+
+namespace drr {
+
+Status Context::init(void *memory, std::size_t bytes, const Config &config, Context **out) {
+    if (memory == nullptr || out == nullptr) return Status::argument;
+    Layout layout;
+    const Status status = plan_layout(config, &layout);
+    if (status != Status::ok) return status;
+    if (reinterpret_cast<std::uintptr_t>(memory) % context_alignment != 0) return Status::alignment;
+    if (bytes < layout.total) return Status::memory;
+
+    warm_up_threads(config.threads);
+    auto *context = ::new (memory) Context;
+    context->config_ = config;
+    context->layout_ = layout;
+    context->magic_ = magic_value;
+    *out = context;
+    return Status::ok;
+}
+
+bool Context::is_valid(const Context *context) {
+    return context != nullptr && reinterpret_cast<std::uintptr_t>(context) % context_alignment == 0 &&
+           context->magic_ == magic_value;
+}
+
+Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_mm[3]) {
+    if (isocenter_ct_mm == nullptr) return Status::argument;
+    for (int a = 0; a < 3; ++a)
+        if (!std::isfinite(isocenter_ct_mm[a])) return Status::not_finite;
+    VoxelGrid grid;
+    Status status = make_voxel_grid(volume, &grid);
+    if (status != Status::ok) return status;
+    const double threshold_hu = volume.air_threshold_hu != 0.0 ? volume.air_threshold_hu : default_air_threshold_hu;
+    const double mu_water = volume.mu_water_per_mm > 0.0 ? volume.mu_water_per_mm : default_mu_water_per_mm;
+    IndexBox tissue;
+    status = scan_voxels(grid, threshold_hu, mu_water, &tissue);
+    if (status != Status::ok) return status;
+
+    grid_ = grid;
+    tissue_ = tissue;
+    for (int a = 0; a < 3; ++a) isocenter_ct_mm_[a] = isocenter_ct_mm[a];
+    trilinear_step_mm_ = config_.trilinear_step_mm > 0.0 ? config_.trilinear_step_mm : grid.min_spacing();
+    has_volume_ = true;
+    return Status::ok;
+}
+
+Status Context::set_view(int index, const ViewDesc &view) {
+    if (index < 0) return Status::argument;
+    if (index >= config_.max_views) return Status::capacity;
+    const Status status = check_view(view, config_);
+    if (status != Status::ok) return status;
+    views()[index] = view;
+    views_set_ |= std::uint64_t(1) << index;
+    return Status::ok;
+}
+
+Status Context::render(int view, Method method, const Pose &pose, float *image, std::size_t image_len) {
+    if (image == nullptr) return Status::argument;
+    if (method != Method::siddon && method != Method::trilinear) return Status::argument;
+    if (view < 0) return Status::argument;
+    if (view >= config_.max_views) return Status::capacity;
+    const std::uint32_t feature = method == Method::siddon ? feature_siddon : feature_trilinear;
+    if ((config_.features & feature) == 0) return Status::unsupported;
+    const Status status = check_pose(pose);
+    if (status != Status::ok) return status;
+    if (!has_volume_ || !view_is_set(view)) return Status::state;
+    const ViewDesc &desc = views()[view];
+    if (image_len < std::size_t(desc.cols) * std::size_t(desc.rows)) return Status::memory;
+
+    RenderJob job;
+    job.grid = &grid_;
+    job.clip = tissue_;
+    job.method = method;
+    job.trilinear_step_mm = trilinear_step_mm_;
+    job.fan = ray_fan_in_ct(desc, pose, Vec3(isocenter_ct_mm_[0], isocenter_ct_mm_[1], isocenter_ct_mm_[2]));
+    render_image(job, config_.threads, image);
+    return Status::ok;
+}
+
+}  // namespace drr

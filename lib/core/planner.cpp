@@ -1,0 +1,37 @@
+#include "planner.hpp"
+
+#include <cmath>
+
+#include "context.hpp"
+
+namespace drr {
+namespace {
+
+constexpr std::size_t align_up(std::size_t bytes) {
+    return (bytes + context_alignment - 1) / context_alignment * context_alignment;
+}
+
+}  // namespace
+
+Status check_config(const Config &config) {
+    if (config.threads < 1 || config.threads > max_threads) return Status::argument;
+    if (config.max_views < 1 || config.max_views > max_views) return Status::argument;
+    if (config.max_cols < 1 || config.max_cols > max_detector_pixels) return Status::argument;
+    if (config.max_rows < 1 || config.max_rows > max_detector_pixels) return Status::argument;
+    if (config.features == 0 || (config.features & ~known_features) != 0) return Status::argument;
+    if (!std::isfinite(config.trilinear_step_mm)) return Status::not_finite;
+    if (config.trilinear_step_mm < 0.0) return Status::argument;
+    return Status::ok;
+}
+
+Status plan_layout(const Config &config, Layout *out) {
+    const Status status = check_config(config);
+    if (status != Status::ok) return status;
+    Layout layout;
+    layout.views = align_up(sizeof(Context));
+    layout.total = layout.views + align_up(std::size_t(config.max_views) * sizeof(ViewDesc));
+    *out = layout;
+    return Status::ok;
+}
+
+}  // namespace drr

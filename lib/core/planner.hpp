@@ -1,0 +1,22 @@
+#pragma once
+// The one place that decides how much memory a configuration needs and where each part lives.
+// drr_context_size() and drr_context_init() both ask it, so size and layout never disagree.
+#include <cstddef>
+
+#include "status.hpp"
+#include "types.hpp"
+
+namespace drr {
+
+// Byte offsets from the start of the context memory, each a multiple of context_alignment.
+struct Layout {
+    std::size_t views = 0;  // max_views ViewDesc
+    std::size_t total = 0;  // bytes of the whole context
+};
+
+Status check_config(const Config &config);
+
+// Lays out a valid configuration; writes *out only on success.
+Status plan_layout(const Config &config, Layout *out);
+
+}  // namespace drr

@@ -1,0 +1,24 @@
+#pragma once
+// One DRR: a ray per pixel, spread over the thread team in a fixed partition of the image.
+#include "geometry.hpp"
+#include "raycast.hpp"
+
+namespace drr {
+
+struct RenderJob {
+    const VoxelGrid *grid = nullptr;
+    IndexBox clip;
+    Method method = Method::siddon;
+    double trilinear_step_mm = 1.0;
+    RayFan fan;
+};
+
+// Square tiles of the image, dealt round-robin to the threads (OpenMP static schedule, chunk 1):
+// neighbouring rays of a tile share cache lines, and the dealing balances rays that miss.
+inline constexpr int tile_side = 8;
+
+// Writes fan.cols * fan.rows floats to `image`. Each pixel is computed by one thread alone,
+// so the image is bitwise the same for any thread count.
+void render_image(const RenderJob &job, int threads, float *image);
+
+}  // namespace drr

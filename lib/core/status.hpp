@@ -1,0 +1,23 @@
+#pragma once
+// Status codes of the core. Values equal the C API's DRR_* codes (firmware_api checks it).
+#include <cstdint>
+
+namespace drr {
+
+enum class Status : std::int32_t {
+    ok = 0,
+    argument = -1,
+    memory = -2,
+    alignment = -3,
+    state = -4,
+    range = -5,
+    format = -6,
+    mismatch = -7,
+    unsupported = -8,
+    not_finite = -9,
+    geometry = -10,
+    capacity = -11,
+    internal = -12,
+};
+
+}  // namespace drr

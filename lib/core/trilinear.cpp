@@ -1,0 +1,115 @@
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "raycast.hpp"
+
+namespace drr {
+namespace {
+
+struct Interval {
+    double begin, end;  // in mm from the source
+    bool empty() const { return !(begin < end); }
+};
+
+// Part of the ray from the source (length `length`, unit direction `u`) inside the box of voxel
+// centres lo - margin .. hi + margin (in voxels) on every axis.
+Interval clip_to_box(const VoxelGrid &grid, const IndexBox &box, double margin, const double p0[3],
+                     const double u[3], double length) {
+    Interval t{0.0, length};
+    for (int a = 0; a < 3; ++a) {
+        const double low = grid.origin_mm[a] + (double(box.lo[a]) - margin) * grid.spacing_mm[a];
+        const double high = grid.origin_mm[a] + (double(box.hi[a]) + margin) * grid.spacing_mm[a];
+        if (u[a] == 0.0) {
+            if (!(p0[a] >= low && p0[a] < high)) return Interval{0.0, 0.0};
+            continue;
+        }
+        const double t_low = (low - p0[a]) / u[a];
+        const double t_high = (high - p0[a]) / u[a];
+        t.begin = std::fmax(t.begin, std::fmin(t_low, t_high));
+        t.end = std::fmin(t.end, std::fmax(t_low, t_high));
+    }
+    return t;
+}
+
+// Lower stencil index and weight of the upper neighbour along one axis, clamped so that the
+// field is constant between the outermost voxel centres and the volume faces.
+struct Stencil {
+    std::ptrdiff_t offset;
+    std::ptrdiff_t step;
+    double weight;
+};
+
+inline Stencil stencil(double c, int n, std::ptrdiff_t stride) {
+    const double floor_c = std::floor(c);
+    if (!(floor_c >= 0.0)) return {0, n > 1 ? stride : 0, 0.0};
+    if (!(floor_c < double(n - 1))) return {std::ptrdiff_t(n - 1) * stride, 0, 0.0};
+    return {std::ptrdiff_t(floor_c) * stride, stride, c - floor_c};
+}
+
+template <typename Voxel, typename Value>
+double sample(const Voxel *voxels, const VoxelGrid &grid, const double c[3], Value value) {
+    const Stencil sx = stencil(c[0], grid.dims[0], grid.stride[0]);
+    const Stencil sy = stencil(c[1], grid.dims[1], grid.stride[1]);
+    const Stencil sz = stencil(c[2], grid.dims[2], grid.stride[2]);
+    const Voxel *p = voxels + sx.offset + sy.offset + sz.offset;
+    const auto lerp = [](double a, double b, double w) { return a + w * (b - a); };
+    const auto along_x = [&](const Voxel *q) { return lerp(value(q[0]), value(q[sx.step]), sx.weight); };
+    const double y0 = lerp(along_x(p), along_x(p + sy.step), sy.weight);
+    const double y1 = lerp(along_x(p + sz.step), along_x(p + sz.step + sy.step), sy.weight);
+    return lerp(y0, y1, sz.weight);
+}
+
+template <typename Voxel, typename Value>
+double integrate(const Voxel *voxels, const VoxelGrid &grid, const IndexBox &clip, double step, const double p0[3],
+                 const double u[3], double length, Value value) {
+    const Interval inside = clip_to_box(grid, grid.whole(), 0.5, p0, u, length);
+    if (inside.empty()) return 0.0;
+    // Beyond 1.5 voxels outside the clip box every stencil reads air only.
+    const Interval tissue = clip_to_box(grid, clip, 1.5, p0, u, length);
+    if (tissue.empty()) return 0.0;
+
+    const double first = std::floor(inside.begin / step);
+    const double last = std::ceil(inside.end / step) - 1.0;
+    const double from = std::fmax(first, std::floor(tissue.begin / step));
+    const double to = std::fmin(last, std::ceil(tissue.end / step) - 1.0);
+
+    double c0[3];
+    double dc[3];
+    for (int a = 0; a < 3; ++a) {
+        c0[a] = (p0[a] - grid.origin_mm[a]) / grid.spacing_mm[a];
+        dc[a] = u[a] / grid.spacing_mm[a];
+    }
+    double sum = 0.0;
+    // Sample count is (to - from + 1): fixed by the ray before the loop starts.
+    for (double k = from; k <= to; k += 1.0) {
+        double weight = step;
+        if (k == first || k == last)
+            weight = std::fmin((k + 1.0) * step, inside.end) - std::fmax(k * step, inside.begin);
+        const double t = (k + 0.5) * step;
+        const double c[3] = {c0[0] + t * dc[0], c0[1] + t * dc[1], c0[2] + t * dc[2]};
+        sum += weight * sample(voxels, grid, c, value);
+    }
+    return sum;
+}
+
+}  // namespace
+
+double trilinear_line_integral(const VoxelGrid &grid, const IndexBox &clip, double step_mm, const double source[3],
+                               const double target[3]) {
+    if (clip.empty()) return 0.0;
+    const double d[3] = {target[0] - source[0], target[1] - source[1], target[2] - source[2]};
+    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(length > 0.0)) return 0.0;
+    const double u[3] = {d[0] / length, d[1] / length, d[2] / length};
+    double sum;
+    if (grid.voxel_type == VoxelType::i16_hu)
+        sum = integrate(static_cast<const std::int16_t *>(grid.voxels), grid, clip, step_mm, source, u, length,
+                        [](std::int16_t hu) { return double(hu_kernel_value(hu)); });
+    else
+        sum = integrate(static_cast<const float *>(grid.voxels), grid, clip, step_mm, source, u, length,
+                        [](float mu) { return double(mu); });
+    return sum * grid.mu_per_value;
+}
+
+}  // namespace drr

@@ -1,0 +1,61 @@
+#pragma once
+// Plain descriptions of what the core works on: configuration, volume, view, pose.
+// They mirror the C API's structs; firmware_api translates one into the other.
+#include <cstddef>
+#include <cstdint>
+
+namespace drr {
+
+inline constexpr int max_threads = 256;
+inline constexpr int max_views = 64;
+inline constexpr int max_detector_pixels = 16384;
+inline constexpr std::size_t context_alignment = 64;
+
+enum Feature : std::uint32_t {
+    feature_siddon = 1u << 0,
+    feature_trilinear = 1u << 1,
+};
+inline constexpr std::uint32_t known_features = feature_siddon | feature_trilinear;
+
+enum class Method : std::int32_t { siddon = 1, trilinear = 2 };
+
+enum class VoxelType : std::int32_t { i16_hu = 1, f32_mu = 2 };
+
+struct Config {
+    int threads = 1;
+    int max_views = 1;
+    int max_cols = 1;
+    int max_rows = 1;
+    std::uint32_t features = 0;
+    double trilinear_step_mm = 0.0;  // 0: the volume's smallest spacing
+};
+
+inline constexpr double default_mu_water_per_mm = 0.02;
+inline constexpr double default_air_threshold_hu = -900.0;
+
+struct VolumeDesc {
+    int dims[3] = {0, 0, 0};
+    double spacing_mm[3] = {0, 0, 0};
+    double origin_mm[3] = {0, 0, 0};
+    VoxelType voxel_type = VoxelType::i16_hu;
+    const void *voxels = nullptr;
+    double mu_water_per_mm = 0.0;   // 0: default_mu_water_per_mm
+    double air_threshold_hu = 0.0;  // 0: default_air_threshold_hu
+};
+
+struct ViewDesc {
+    double source_mm[3];
+    double detector_center_mm[3];
+    double detector_u[3];
+    double detector_v[3];
+    double pixel_mm[2];
+    int cols;
+    int rows;
+};
+
+struct Pose {
+    double rx_deg, ry_deg, rz_deg;
+    double tx_mm, ty_mm, tz_mm;
+};
+
+}  // namespace drr

@@ -1,0 +1,107 @@
+#include "volume.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace drr {
+namespace {
+
+// Grows `box` to hold every voxel of row (j, k) for which `is_tissue` holds.
+template <typename Voxel, typename IsTissue>
+void grow_by_row(const Voxel *row, int nx, int j, int k, IsTissue is_tissue, IndexBox *box) {
+    int first = 0;
+    while (first < nx && !is_tissue(row[first])) ++first;
+    if (first == nx) return;
+    int last = nx - 1;
+    while (!is_tissue(row[last])) --last;
+    box->lo[0] = std::min(box->lo[0], first);
+    box->hi[0] = std::max(box->hi[0], last);
+    box->lo[1] = std::min(box->lo[1], j);
+    box->hi[1] = std::max(box->hi[1], j);
+    box->lo[2] = std::min(box->lo[2], k);
+    box->hi[2] = std::max(box->hi[2], k);
+}
+
+IndexBox empty_box_to_grow(const VoxelGrid &grid) {
+    IndexBox box;
+    for (int a = 0; a < 3; ++a) {
+        box.lo[a] = grid.dims[a];
+        box.hi[a] = -1;
+    }
+    return box;
+}
+
+Status scan_hu(const VoxelGrid &grid, double air_threshold_hu, IndexBox *out) {
+    // mu > mu(threshold) <=> HU > threshold, and mu > 0 <=> HU > -1000.
+    const double keep_above = std::max(air_threshold_hu, -1000.0);
+    const auto *voxels = static_cast<const std::int16_t *>(grid.voxels);
+    const auto is_tissue = [keep_above](std::int16_t hu) { return double(hu) > keep_above; };
+    IndexBox box = empty_box_to_grow(grid);
+    for (int k = 0; k < grid.dims[2]; ++k)
+        for (int j = 0; j < grid.dims[1]; ++j)
+            grow_by_row(voxels + j * grid.stride[1] + k * grid.stride[2], grid.dims[0], j, k, is_tissue, &box);
+    *out = box;
+    return Status::ok;
+}
+
+Status scan_mu(const VoxelGrid &grid, double keep_above_mu, IndexBox *out) {
+    const auto *voxels = static_cast<const float *>(grid.voxels);
+    const std::ptrdiff_t count = grid.stride[2] * grid.dims[2];
+    bool finite = true;
+    bool non_negative = true;
+    for (std::ptrdiff_t n = 0; n < count; ++n) {
+        finite = finite && std::isfinite(voxels[n]);
+        non_negative = non_negative && !(voxels[n] < 0.0f);
+    }
+    if (!finite) return Status::not_finite;
+    if (!non_negative) return Status::argument;
+    const auto is_tissue = [keep_above_mu](float mu) { return double(mu) > keep_above_mu; };
+    IndexBox box = empty_box_to_grow(grid);
+    for (int k = 0; k < grid.dims[2]; ++k)
+        for (int j = 0; j < grid.dims[1]; ++j)
+            grow_by_row(voxels + j * grid.stride[1] + k * grid.stride[2], grid.dims[0], j, k, is_tissue, &box);
+    *out = box;
+    return Status::ok;
+}
+
+}  // namespace
+
+double VoxelGrid::min_spacing() const { return std::min(spacing_mm[0], std::min(spacing_mm[1], spacing_mm[2])); }
+
+Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out) {
+    if (desc.voxels == nullptr) return Status::argument;
+    if (desc.voxel_type != VoxelType::i16_hu && desc.voxel_type != VoxelType::f32_mu) return Status::argument;
+    for (int a = 0; a < 3; ++a) {
+        if (!std::isfinite(desc.spacing_mm[a]) || !std::isfinite(desc.origin_mm[a])) return Status::not_finite;
+        if (desc.dims[a] < 1 || !(desc.spacing_mm[a] > 0.0)) return Status::argument;
+    }
+    if (!std::isfinite(desc.mu_water_per_mm) || !std::isfinite(desc.air_threshold_hu)) return Status::not_finite;
+    if (desc.mu_water_per_mm < 0.0) return Status::argument;
+    // Voxel offsets must fit a ptrdiff_t, and so must their count in bytes.
+    const double voxel_count = double(desc.dims[0]) * double(desc.dims[1]) * double(desc.dims[2]);
+    if (voxel_count * 4.0 > 9.0e15) return Status::argument;
+
+    VoxelGrid grid;
+    for (int a = 0; a < 3; ++a) {
+        grid.dims[a] = desc.dims[a];
+        grid.spacing_mm[a] = desc.spacing_mm[a];
+        grid.origin_mm[a] = desc.origin_mm[a];
+    }
+    grid.voxel_type = desc.voxel_type;
+    grid.voxels = desc.voxels;
+    const double mu_water = desc.mu_water_per_mm > 0.0 ? desc.mu_water_per_mm : default_mu_water_per_mm;
+    grid.mu_per_value = desc.voxel_type == VoxelType::i16_hu ? mu_water / 1000.0 : 1.0;
+    grid.stride[0] = 1;
+    grid.stride[1] = std::ptrdiff_t(desc.dims[0]);
+    grid.stride[2] = std::ptrdiff_t(desc.dims[0]) * desc.dims[1];
+    *out = grid;
+    return Status::ok;
+}
+
+Status scan_voxels(const VoxelGrid &grid, double air_threshold_hu, double mu_water_per_mm, IndexBox *out) {
+    if (grid.voxel_type == VoxelType::i16_hu) return scan_hu(grid, air_threshold_hu, out);
+    const double keep_above_mu = mu_water_per_mm * std::max(0.0, 1.0 + air_threshold_hu / 1000.0);
+    return scan_mu(grid, keep_above_mu, out);
+}
+
+}  // namespace drr

@@ -1,0 +1,48 @@
+#pragma once
+// The CT as the ray-casting kernels read it, and the tight box of its non-air voxels.
+#include <cstddef>
+#include <cstdint>
+
+#include "status.hpp"
+#include "types.hpp"
+
+namespace drr {
+
+// Inclusive voxel index ranges; empty when lo > hi on any axis.
+struct IndexBox {
+    int lo[3] = {0, 0, 0};
+    int hi[3] = {-1, -1, -1};
+
+    bool empty() const { return lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]; }
+};
+
+// A validated, borrowed voxel grid. Kernels integrate "kernel values" (HU + 1000 clamped at 0
+// for int16 HU, mu as is for float) and multiply the sum by `mu_per_value` once per ray.
+struct VoxelGrid {
+    int dims[3] = {0, 0, 0};
+    double spacing_mm[3] = {0, 0, 0};
+    double origin_mm[3] = {0, 0, 0};  // centre of voxel (0, 0, 0)
+    VoxelType voxel_type = VoxelType::i16_hu;
+    const void *voxels = nullptr;
+    double mu_per_value = 0.0;
+    std::ptrdiff_t stride[3] = {0, 0, 0};  // in voxels: 1, nx, nx * ny
+
+    IndexBox whole() const { return IndexBox{{0, 0, 0}, {dims[0] - 1, dims[1] - 1, dims[2] - 1}}; }
+    double min_spacing() const;
+};
+
+// Kernel value of an int16 HU voxel: HU + 1000, clamped at 0 (mu / (mu_water / 1000)).
+inline float hu_kernel_value(std::int16_t hu) {
+    const int shifted = int(hu) + 1000;
+    return float(shifted > 0 ? shifted : 0);
+}
+
+// Checks the description (not the voxels) and builds the grid.
+Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out);
+
+// One pass over the voxels: refuses non-finite (not_finite) or negative (argument) float mu, and
+// finds the tight box of voxels whose mu is above the air threshold of `desc`.
+// Writes *out only on success; an all-air volume gives an empty box.
+Status scan_voxels(const VoxelGrid &grid, double air_threshold_hu, double mu_water_per_mm, IndexBox *out);
+
+}  // namespace drr
