@@ -106,7 +106,7 @@ size_t drr_context_size(const drr_config *cfg) {
 
 drr_status drr_context_init(void *memory, size_t bytes, const drr_config *cfg, drr_context **out) {
     drr::Config config;
-    if (!to_core(cfg, &config)) return DRR_ERR_ARGUMENT;
+    if (out == nullptr || !to_core(cfg, &config)) return DRR_ERR_ARGUMENT;
     drr::Context *context = nullptr;
     const Status status = drr::Context::init(memory, bytes, config, &context);
     if (status == Status::ok) *out = reinterpret_cast<drr_context *>(context);

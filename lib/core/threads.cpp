@@ -1,15 +1,22 @@
 #include "threads.hpp"
 
+#include <omp.h>
+
 namespace drr {
 
-void warm_up_threads(int threads) {
-    if (threads <= 1) return;
-    // Two regions: the first creates the team, the second shows the runtime its cached team.
+int warm_up_threads(int threads) {
+    if (threads <= 1) return 1;
+    // The body must do something, else the compiler drops the region and the team is first
+    // started (and allocated) by the first render. Two rounds: the first creates the team and
+    // the runtime's thread pool, the second runs on what the first left cached.
+    int team = 0;
     for (int round = 0; round < 2; ++round) {
 #pragma omp parallel num_threads(threads)
         {
+            if (omp_get_thread_num() == 0) team = omp_get_num_threads();
         }
     }
+    return team;
 }
 
 }  // namespace drr

@@ -5,6 +5,7 @@ namespace drr {
 
 // Starts the team once, so that later parallel regions of the same size reuse it and the
 // OpenMP runtime allocates nothing after init. Must run on the thread that later renders.
-void warm_up_threads(int threads);
+// Returns the number of threads the runtime gave the team.
+int warm_up_threads(int threads);
 
 }  // namespace drr

@@ -47,17 +47,35 @@ inline Stencil stencil(double c, int n, std::ptrdiff_t stride) {
     return {std::ptrdiff_t(floor_c) * stride, stride, c - floor_c};
 }
 
+// Sample at continuous voxel coordinates c, clamped at the volume faces (slow path).
 template <typename Voxel, typename Value>
-double sample(const Voxel *voxels, const VoxelGrid &grid, const double c[3], Value value) {
+float sample_clamped(const Voxel *voxels, const VoxelGrid &grid, const double c[3], Value value) {
     const Stencil sx = stencil(c[0], grid.dims[0], grid.stride[0]);
     const Stencil sy = stencil(c[1], grid.dims[1], grid.stride[1]);
     const Stencil sz = stencil(c[2], grid.dims[2], grid.stride[2]);
     const Voxel *p = voxels + sx.offset + sy.offset + sz.offset;
-    const auto lerp = [](double a, double b, double w) { return a + w * (b - a); };
-    const auto along_x = [&](const Voxel *q) { return lerp(value(q[0]), value(q[sx.step]), sx.weight); };
-    const double y0 = lerp(along_x(p), along_x(p + sy.step), sy.weight);
-    const double y1 = lerp(along_x(p + sz.step), along_x(p + sz.step + sy.step), sy.weight);
-    return lerp(y0, y1, sz.weight);
+    const float wx = float(sx.weight), wy = float(sy.weight), wz = float(sz.weight);
+    const auto lerp = [](float a, float b, float w) { return a + w * (b - a); };
+    const auto along_x = [&](const Voxel *q) { return lerp(value(q[0]), value(q[sx.step]), wx); };
+    const float y0 = lerp(along_x(p), along_x(p + sy.step), wy);
+    const float y1 = lerp(along_x(p + sz.step), along_x(p + sz.step + sy.step), wy);
+    return lerp(y0, y1, wz);
+}
+
+// Sample whose stencil lies inside the volume: c[a] in [0, dims[a] - 1) on every axis, so the
+// integer part is the truncation and no index needs clamping (fast path). It gives the same value
+// as sample_clamped() there.
+template <typename Voxel, typename Value>
+float sample_inside(const Voxel *voxels, std::ptrdiff_t sy, std::ptrdiff_t sz, const double c[3], Value value) {
+    const int ix = int(c[0]), iy = int(c[1]), iz = int(c[2]);
+    const float wx = float(c[0] - double(ix)), wy = float(c[1] - double(iy)), wz = float(c[2] - double(iz));
+    const Voxel *p = voxels + ix + iy * sy + iz * sz;
+    const auto lerp = [](float a, float b, float w) { return a + w * (b - a); };
+    const float x00 = lerp(value(p[0]), value(p[1]), wx);
+    const float x10 = lerp(value(p[sy]), value(p[sy + 1]), wx);
+    const float x01 = lerp(value(p[sz]), value(p[sz + 1]), wx);
+    const float x11 = lerp(value(p[sy + sz]), value(p[sy + sz + 1]), wx);
+    return lerp(lerp(x00, x10, wy), lerp(x01, x11, wy), wz);
 }
 
 template <typename Voxel, typename Value>
@@ -80,6 +98,7 @@ double integrate(const Voxel *voxels, const VoxelGrid &grid, const IndexBox &cli
         c0[a] = (p0[a] - grid.origin_mm[a]) / grid.spacing_mm[a];
         dc[a] = u[a] / grid.spacing_mm[a];
     }
+    const double inner[3] = {double(grid.dims[0] - 1), double(grid.dims[1] - 1), double(grid.dims[2] - 1)};
     double sum = 0.0;
     // Sample count is (to - from + 1): fixed by the ray before the loop starts.
     for (double k = from; k <= to; k += 1.0) {
@@ -88,7 +107,11 @@ double integrate(const Voxel *voxels, const VoxelGrid &grid, const IndexBox &cli
             weight = std::fmin((k + 1.0) * step, inside.end) - std::fmax(k * step, inside.begin);
         const double t = (k + 0.5) * step;
         const double c[3] = {c0[0] + t * dc[0], c0[1] + t * dc[1], c0[2] + t * dc[2]};
-        sum += weight * sample(voxels, grid, c, value);
+        const bool inside = c[0] >= 0.0 && c[0] < inner[0] && c[1] >= 0.0 && c[1] < inner[1] && c[2] >= 0.0 &&
+                            c[2] < inner[2];
+        const float value_here = inside ? sample_inside(voxels, grid.stride[1], grid.stride[2], c, value)
+                                        : sample_clamped(voxels, grid, c, value);
+        sum += weight * double(value_here);
     }
     return sum;
 }
@@ -105,10 +128,10 @@ double trilinear_line_integral(const VoxelGrid &grid, const IndexBox &clip, doub
     double sum;
     if (grid.voxel_type == VoxelType::i16_hu)
         sum = integrate(static_cast<const std::int16_t *>(grid.voxels), grid, clip, step_mm, source, u, length,
-                        [](std::int16_t hu) { return double(hu_kernel_value(hu)); });
+                        [](std::int16_t hu) { return hu_kernel_value(hu); });
     else
         sum = integrate(static_cast<const float *>(grid.voxels), grid, clip, step_mm, source, u, length,
-                        [](float mu) { return double(mu); });
+                        [](float mu) { return mu; });
     return sum * grid.mu_per_value;
 }
 

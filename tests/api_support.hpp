@@ -1,0 +1,83 @@
+#pragma once
+// Helpers for tests that drive the library through drr.h.
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "drr/drr.h"
+
+namespace drr::test {
+
+inline drr_config make_config(int threads, int max_views, int cols, int rows, uint32_t features) {
+    drr_config cfg;
+    std::memset(&cfg, 0, sizeof cfg);
+    cfg.struct_size = sizeof(drr_config);
+    cfg.threads = threads;
+    cfg.max_views = max_views;
+    cfg.max_cols = cols;
+    cfg.max_rows = rows;
+    cfg.features = features;
+    return cfg;
+}
+
+// 64-byte aligned memory for a context, freed with the object.
+struct ContextMemory {
+    void *bytes = nullptr;
+    std::size_t size = 0;
+    drr_context *ctx = nullptr;
+
+    explicit ContextMemory(const drr_config &cfg) {
+        size = drr_context_size(&cfg);
+        REQUIRE(size > 0);
+        bytes = std::aligned_alloc(DRR_CONTEXT_ALIGNMENT, (size + 63) / 64 * 64);
+        REQUIRE(drr_context_init(bytes, size, &cfg, &ctx) == DRR_OK);
+    }
+    ~ContextMemory() { std::free(bytes); }
+    ContextMemory(const ContextMemory &) = delete;
+    ContextMemory &operator=(const ContextMemory &) = delete;
+
+    std::vector<unsigned char> snapshot() const {
+        const auto *p = static_cast<const unsigned char *>(bytes);
+        return std::vector<unsigned char>(p, p + size);
+    }
+};
+
+// A textured int16 HU phantom: water-like ellipsoid with bone-like and lung-like parts in air.
+inline std::vector<int16_t> textured_phantom(int n) {
+    std::vector<int16_t> v(static_cast<std::size_t>(n) * n * n, -1000);
+    const double c = 0.5 * (n - 1);
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i) {
+                const double x = (i - c) / c, y = (j - c) / c, z = (k - c) / c;
+                if (x * x + 0.6 * y * y + 1.4 * z * z >= 0.8) continue;
+                int hu = 40 + (i * 7 + j * 13 + k * 3) % 60;
+                if ((x - 0.3) * (x - 0.3) + z * z < 0.04) hu = 900;
+                if ((x + 0.35) * (x + 0.35) + 0.5 * y * y + z * z < 0.08) hu = -800;
+                v[(static_cast<std::size_t>(k) * n + j) * n + i] = int16_t(hu);
+            }
+    return v;
+}
+
+inline drr_volume describe_volume(int n, double spacing, int32_t type, const void *voxels) {
+    drr_volume vol;
+    std::memset(&vol, 0, sizeof vol);
+    for (int a = 0; a < 3; ++a) {
+        vol.dims[a] = n;
+        vol.spacing_mm[a] = spacing;
+        vol.origin_mm[a] = -0.5 * (n - 1) * spacing;
+    }
+    vol.voxel_type = type;
+    vol.voxels = voxels;
+    return vol;
+}
+
+inline const double *origin_point() {
+    static const double zero[3] = {0.0, 0.0, 0.0};
+    return zero;
+}
+
+}  // namespace drr::test

@@ -1,0 +1,139 @@
+// The C API end to end: life cycle, determinism across thread counts, sizes.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "api_support.hpp"
+
+using namespace drr::test;
+
+namespace {
+
+constexpr uint32_t both_methods = DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR;
+
+std::vector<float> render_with_threads(int threads, const std::vector<int16_t> &voxels, int n, int32_t method,
+                                       double gantry, const drr_pose &pose) {
+    const drr_config cfg = make_config(threads, 2, 61, 47, both_methods);
+    ContextMemory mem(cfg);
+    const drr_volume vol = describe_volume(n, 3.0, DRR_VOXEL_I16_HU, voxels.data());
+    const double iso[3] = {2.0, -1.0, 3.0};
+    REQUIRE(drr_set_volume(mem.ctx, &vol, iso) == DRR_OK);
+    drr_view view;
+    REQUIRE(drr_view_from_gantry(600.0, 900.0, gantry, 61, 47, 3.1, &view) == DRR_OK);
+    REQUIRE(drr_set_view(mem.ctx, 1, &view) == DRR_OK);
+    std::vector<float> image(61 * 47, -1.0f);
+    REQUIRE(drr_render(mem.ctx, 1, method, &pose, image.data(), image.size()) == DRR_OK);
+    return image;
+}
+
+}  // namespace
+
+TEST_CASE("Images are bitwise identical for 1 to 16 threads, both methods") {
+    const int n = 48;
+    const auto voxels = textured_phantom(n);
+    const drr_pose pose = {4.0, -3.0, 10.0, 5.0, -2.0, 7.0};
+    for (int32_t method : {DRR_METHOD_SIDDON, DRR_METHOD_TRILINEAR}) {
+        for (double gantry : {0.0, 37.0, 90.0}) {
+            const std::vector<float> one = render_with_threads(1, voxels, n, method, gantry, pose);
+            double total = 0;
+            for (float v : one) total += v;
+            CHECK(total > 10.0);
+            for (int threads : {2, 3, 4, 7, 16}) {
+                const std::vector<float> many = render_with_threads(threads, voxels, n, method, gantry, pose);
+                CHECK_MESSAGE(std::memcmp(one.data(), many.data(), one.size() * sizeof(float)) == 0,
+                              "method ", method, " gantry ", gantry, " threads ", threads);
+            }
+        }
+    }
+}
+
+TEST_CASE("Context size grows with what the configuration holds, and init refuses less") {
+    const drr_config one_view = make_config(2, 1, 512, 512, DRR_FEATURE_SIDDON);
+    const drr_config eight_views = make_config(2, 8, 512, 512, DRR_FEATURE_SIDDON);
+    const size_t small = drr_context_size(&one_view);
+    const size_t large = drr_context_size(&eight_views);
+    CHECK(small > 0);
+    CHECK(large > small);
+    CHECK(small % DRR_CONTEXT_ALIGNMENT == 0);
+    CHECK(large % DRR_CONTEXT_ALIGNMENT == 0);
+
+    void *memory = std::aligned_alloc(64, large);
+    drr_context *ctx = nullptr;
+    CHECK(drr_context_init(memory, large - 1, &eight_views, &ctx) == DRR_ERR_MEMORY);
+    CHECK(ctx == nullptr);
+    CHECK(drr_context_init(memory, large, &eight_views, &ctx) == DRR_OK);
+    CHECK(ctx != nullptr);
+    std::free(memory);
+}
+
+TEST_CASE("A copied context renders the same image") {
+    const int n = 32;
+    const auto voxels = textured_phantom(n);
+    const drr_config cfg = make_config(2, 1, 40, 30, DRR_FEATURE_SIDDON);
+    ContextMemory original(cfg);
+    const drr_volume vol = describe_volume(n, 4.0, DRR_VOXEL_I16_HU, voxels.data());
+    REQUIRE(drr_set_volume(original.ctx, &vol, origin_point()) == DRR_OK);
+    drr_view view;
+    REQUIRE(drr_view_from_gantry(700.0, 1000.0, 30.0, 40, 30, 4.0, &view) == DRR_OK);
+    REQUIRE(drr_set_view(original.ctx, 0, &view) == DRR_OK);
+
+    void *copy = std::aligned_alloc(64, original.size);
+    std::memcpy(copy, original.bytes, original.size);
+    const drr_pose pose = {1, 2, 3, 4, 5, 6};
+    std::vector<float> a(40 * 30), b(40 * 30);
+    REQUIRE(drr_render(original.ctx, 0, DRR_METHOD_SIDDON, &pose, a.data(), a.size()) == DRR_OK);
+    std::memset(original.bytes, 0, original.size);  // the copy must not lean on the original
+    REQUIRE(drr_render(static_cast<drr_context *>(copy), 0, DRR_METHOD_SIDDON, &pose, b.data(), b.size()) ==
+            DRR_OK);
+    CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+    std::free(copy);
+}
+
+TEST_CASE("Version macros and the runtime version agree") {
+    CHECK(drr_version_number() == DRR_VERSION_NUMBER);
+    CHECK(DRR_VERSION_NUMBER == DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH);
+}
+
+TEST_CASE("The gantry shorthand follows the convention of DESIGN.md") {
+    drr_view v;
+    REQUIRE(drr_view_from_gantry(1000.0, 1500.0, 90.0, 4, 3, 0.5, &v) == DRR_OK);
+    CHECK(v.source_mm[0] == doctest::Approx(1000.0));
+    CHECK(std::abs(v.source_mm[2]) < 1e-9);
+    CHECK(v.detector_center_mm[0] == doctest::Approx(-500.0));
+    CHECK(std::abs(v.detector_u[0]) < 1e-12);
+    CHECK(v.detector_u[2] == doctest::Approx(-1.0));
+    CHECK(v.detector_v[1] == -1.0);
+    CHECK(v.cols == 4);
+    CHECK(v.rows == 3);
+    CHECK(v.pixel_mm[0] == 0.5);
+    CHECK(v.pixel_mm[1] == 0.5);
+}
+
+TEST_CASE("Rendering through drr.h matches the closed form of a water box") {
+    // 20 x 20 x 20 voxels of 2 mm, water box of voxels 5..14 on every axis: 20 mm thick.
+    const int n = 20;
+    std::vector<int16_t> voxels(n * n * n, -1000);
+    for (int k = 5; k < 15; ++k)
+        for (int j = 5; j < 15; ++j)
+            for (int i = 5; i < 15; ++i) voxels[(k * n + j) * n + i] = 0;
+    const drr_config cfg = make_config(1, 1, 3, 3, both_methods);
+    ContextMemory mem(cfg);
+    const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
+    REQUIRE(drr_set_volume(mem.ctx, &vol, origin_point()) == DRR_OK);
+    drr_view view;
+    REQUIRE(drr_view_from_gantry(1000.0, 1500.0, 0.0, 3, 3, 0.3, &view) == DRR_OK);
+    REQUIRE(drr_set_view(mem.ctx, 0, &view) == DRR_OK);
+    const drr_pose identity = {0, 0, 0, 0, 0, 0};
+    std::vector<float> image(9);
+    REQUIRE(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &identity, image.data(), image.size()) == DRR_OK);
+    CHECK(image[4] == doctest::Approx(0.02 * 20.0).epsilon(1e-6));
+    REQUIRE(drr_render(mem.ctx, 0, DRR_METHOD_TRILINEAR, &identity, image.data(), image.size()) == DRR_OK);
+    // The trilinear field ramps over one voxel at each face: the central ray still integrates 20 mm of water.
+    CHECK(image[4] == doctest::Approx(0.02 * 20.0).epsilon(1e-3));
+    // Moving the CT 30 mm along x takes the box (x within +-10 mm) off the central ray, which runs along z.
+    const drr_pose shifted = {0, 0, 0, 30.0, 0, 0};
+    REQUIRE(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &shifted, image.data(), image.size()) == DRR_OK);
+    CHECK(image[4] == 0.0f);
+}

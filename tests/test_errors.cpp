@@ -1,0 +1,269 @@
+// Every bad input of DESIGN.md's error list gets its own status, and a failing call changes
+// neither its outputs nor the context.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "api_support.hpp"
+
+using namespace drr::test;
+
+namespace {
+
+constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
+constexpr double inf_value = std::numeric_limits<double>::infinity();
+constexpr float sentinel = 12345.5f;
+
+// A context with a volume and view 0 set, ready to render; view 1 is never set.
+struct Scene {
+    static constexpr int n = 16;
+    std::vector<int16_t> voxels = textured_phantom(n);
+    drr_config cfg = make_config(2, 2, 20, 10, DRR_FEATURE_SIDDON);
+    ContextMemory mem{cfg};
+    drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
+    drr_view view{};
+    drr_pose pose{1.0, 2.0, 3.0, 1.0, -1.0, 2.0};
+
+    Scene() {
+        REQUIRE(drr_set_volume(mem.ctx, &vol, origin_point()) == DRR_OK);
+        REQUIRE(drr_view_from_gantry(500.0, 700.0, 20.0, 20, 10, 2.0, &view) == DRR_OK);
+        REQUIRE(drr_set_view(mem.ctx, 0, &view) == DRR_OK);
+    }
+    std::vector<float> render_ok() {
+        std::vector<float> image(200);
+        REQUIRE(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &pose, image.data(), image.size()) == DRR_OK);
+        return image;
+    }
+};
+
+// Runs a call that must fail with `expected`, and checks that the context is byte-for-byte unchanged.
+template <typename Call>
+void expect_refused(Scene &scene, drr_status expected, Call call, const char *what) {
+    const std::vector<unsigned char> before = scene.mem.snapshot();
+    const drr_status got = call();
+    CHECK_MESSAGE(got == expected, what, ": got ", drr_status_string(got));
+    CHECK_MESSAGE(before == scene.mem.snapshot(), what, ": context changed");
+}
+
+drr_view gantry_view(int cols, int rows) {
+    drr_view v;
+    REQUIRE(drr_view_from_gantry(500.0, 700.0, 20.0, cols, rows, 2.0, &v) == DRR_OK);
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("drr_context_size is 0 for every invalid configuration") {
+    CHECK(drr_context_size(nullptr) == 0);
+    const drr_config good = make_config(2, 2, 64, 64, DRR_FEATURE_SIDDON);
+    CHECK(drr_context_size(&good) > 0);
+    auto with = [&](auto change) {
+        drr_config c = good;
+        change(c);
+        return drr_context_size(&c);
+    };
+    CHECK(with([](drr_config &c) { c.struct_size = sizeof(drr_config) - 8; }) == 0);
+    CHECK(with([](drr_config &c) { c.threads = 0; }) == 0);
+    CHECK(with([](drr_config &c) { c.threads = -3; }) == 0);
+    CHECK(with([](drr_config &c) { c.threads = DRR_MAX_THREADS + 1; }) == 0);
+    CHECK(with([](drr_config &c) { c.max_views = 0; }) == 0);
+    CHECK(with([](drr_config &c) { c.max_views = DRR_MAX_VIEWS + 1; }) == 0);
+    CHECK(with([](drr_config &c) { c.max_cols = 0; }) == 0);
+    CHECK(with([](drr_config &c) { c.max_rows = -1; }) == 0);
+    CHECK(with([](drr_config &c) { c.max_cols = DRR_MAX_DETECTOR_PIXELS + 1; }) == 0);
+    CHECK(with([](drr_config &c) { c.features = 0; }) == 0);
+    CHECK(with([](drr_config &c) { c.features = 1u << 20; }) == 0);
+    CHECK(with([](drr_config &c) { c.trilinear_step_mm = nan_value; }) == 0);
+    CHECK(with([](drr_config &c) { c.trilinear_step_mm = inf_value; }) == 0);
+    CHECK(with([](drr_config &c) { c.trilinear_step_mm = -1.0; }) == 0);
+}
+
+TEST_CASE("drr_context_init says why it refuses, and writes nothing") {
+    const drr_config good = make_config(1, 1, 8, 8, DRR_FEATURE_SIDDON);
+    const size_t size = drr_context_size(&good);
+    std::vector<unsigned char> storage(size + 128);
+    unsigned char *aligned = storage.data() + (64 - reinterpret_cast<uintptr_t>(storage.data()) % 64) % 64;
+    drr_context *const untouched = reinterpret_cast<drr_context *>(0x1234);
+    drr_context *ctx = untouched;
+    CHECK(drr_context_init(nullptr, size, &good, &ctx) == DRR_ERR_ARGUMENT);
+    CHECK(drr_context_init(aligned, size, nullptr, &ctx) == DRR_ERR_ARGUMENT);
+    CHECK(drr_context_init(aligned, size, &good, nullptr) == DRR_ERR_ARGUMENT);
+    CHECK(drr_context_init(aligned + 8, size, &good, &ctx) == DRR_ERR_ALIGNMENT);
+    CHECK(drr_context_init(aligned, size - 1, &good, &ctx) == DRR_ERR_MEMORY);
+    CHECK(drr_context_init(aligned, 0, &good, &ctx) == DRR_ERR_MEMORY);
+    drr_config bad = good;
+    bad.struct_size = 4;
+    CHECK(drr_context_init(aligned, size, &bad, &ctx) == DRR_ERR_ARGUMENT);
+    bad = good;
+    bad.threads = 0;
+    CHECK(drr_context_init(aligned, size, &bad, &ctx) == DRR_ERR_ARGUMENT);
+    bad = good;
+    bad.trilinear_step_mm = nan_value;
+    CHECK(drr_context_init(aligned, size, &bad, &ctx) == DRR_ERR_NOT_FINITE);
+    CHECK(ctx == untouched);
+    CHECK(drr_context_init(aligned, size, &good, &ctx) == DRR_OK);
+    CHECK(ctx == reinterpret_cast<drr_context *>(aligned));
+}
+
+TEST_CASE("Calls on a missing or never-initialised context are out of order") {
+    alignas(64) unsigned char garbage[4096];
+    std::memset(garbage, 0xA5, sizeof garbage);
+    auto *fake = reinterpret_cast<drr_context *>(garbage);
+    const int16_t voxel = 0;
+    drr_volume vol = describe_volume(1, 1.0, DRR_VOXEL_I16_HU, &voxel);
+    drr_view view = gantry_view(4, 4);
+    drr_pose pose{};
+    float image[16];
+    for (drr_context *ctx : {static_cast<drr_context *>(nullptr), fake}) {
+        CHECK(drr_set_volume(ctx, &vol, origin_point()) == DRR_ERR_STATE);
+        CHECK(drr_set_view(ctx, 0, &view) == DRR_ERR_STATE);
+        CHECK(drr_render(ctx, 0, DRR_METHOD_SIDDON, &pose, image, 16) == DRR_ERR_STATE);
+    }
+    // A fresh context has neither volume nor view.
+    const drr_config cfg = make_config(1, 1, 4, 4, DRR_FEATURE_SIDDON);
+    ContextMemory mem(cfg);
+    for (float &p : image) p = sentinel;
+    CHECK(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &pose, image, 16) == DRR_ERR_STATE);
+    REQUIRE(drr_set_view(mem.ctx, 0, &view) == DRR_OK);
+    CHECK(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &pose, image, 16) == DRR_ERR_STATE);
+    for (float p : image) CHECK(p == sentinel);
+}
+
+TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps the old one") {
+    Scene scene;
+    const std::vector<float> before = scene.render_ok();
+    auto refuse = [&](drr_status expected, auto change, const char *what) {
+        drr_volume v = scene.vol;
+        double iso[3] = {0, 0, 0};
+        change(v, iso);
+        expect_refused(scene, expected, [&] { return drr_set_volume(scene.mem.ctx, &v, iso); }, what);
+    };
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.voxels = nullptr; }, "NULL voxels");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.dims[1] = 0; }, "zero dim");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.dims[2] = -4; }, "negative dim");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.spacing_mm[0] = 0.0; }, "zero spacing");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.spacing_mm[1] = -2.0; }, "negative spacing");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.spacing_mm[2] = nan_value; }, "NaN spacing");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.spacing_mm[2] = inf_value; }, "inf spacing");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.origin_mm[0] = -inf_value; }, "inf origin");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &, double *iso) { iso[1] = nan_value; }, "NaN isocentre");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.voxel_type = 7; }, "unknown voxel type");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.mu_water_per_mm = -0.02; }, "negative mu water");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.mu_water_per_mm = nan_value; }, "NaN mu water");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.air_threshold_hu = inf_value; }, "inf threshold");
+
+    std::vector<float> mu(Scene::n * Scene::n * Scene::n, 0.01f);
+    mu[100] = std::numeric_limits<float>::quiet_NaN();
+    refuse(DRR_ERR_NOT_FINITE, [&](drr_volume &v, double *) { v.voxel_type = DRR_VOXEL_F32_MU; v.voxels = mu.data(); },
+           "NaN voxel");
+    mu[100] = std::numeric_limits<float>::infinity();
+    refuse(DRR_ERR_NOT_FINITE, [&](drr_volume &v, double *) { v.voxel_type = DRR_VOXEL_F32_MU; v.voxels = mu.data(); },
+           "infinite voxel");
+    mu[100] = -0.01f;
+    refuse(DRR_ERR_ARGUMENT, [&](drr_volume &v, double *) { v.voxel_type = DRR_VOXEL_F32_MU; v.voxels = mu.data(); },
+           "negative mu voxel");
+    CHECK(drr_set_volume(scene.mem.ctx, nullptr, origin_point()) == DRR_ERR_ARGUMENT);
+    CHECK(drr_set_volume(scene.mem.ctx, &scene.vol, nullptr) == DRR_ERR_ARGUMENT);
+    CHECK(scene.render_ok() == before);
+}
+
+TEST_CASE("drr_set_view refuses degenerate views with their own status") {
+    Scene scene;
+    auto refuse = [&](drr_status expected, int index, auto change, const char *what) {
+        drr_view v = scene.view;
+        change(v);
+        expect_refused(scene, expected, [&] { return drr_set_view(scene.mem.ctx, index, &v); }, what);
+    };
+    const auto same = [](drr_view &) {};
+    refuse(DRR_ERR_ARGUMENT, -1, same, "negative index");
+    refuse(DRR_ERR_CAPACITY, 2, same, "index beyond max_views");
+    refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.source_mm[2] = nan_value; }, "NaN source");
+    refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.detector_u[0] = inf_value; }, "inf axis");
+    refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.pixel_mm[1] = nan_value; }, "NaN pitch");
+    refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.pixel_mm[0] = 0.0; }, "zero pitch");
+    refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.pixel_mm[1] = -1.0; }, "negative pitch");
+    refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.cols = 0; }, "zero columns");
+    refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.rows = -2; }, "negative rows");
+    refuse(DRR_ERR_CAPACITY, 1, [](drr_view &v) { v.cols = 21; }, "wider than max_cols");
+    refuse(DRR_ERR_CAPACITY, 1, [](drr_view &v) { v.rows = 11; }, "taller than max_rows");
+    refuse(DRR_ERR_GEOMETRY, 1, [](drr_view &v) { v.detector_u[0] *= 1.01; v.detector_u[2] *= 1.01; }, "non-unit u");
+    refuse(DRR_ERR_GEOMETRY, 1, [](drr_view &v) { for (double &x : v.detector_v) x = 0.0; }, "zero-length v");
+    refuse(DRR_ERR_GEOMETRY, 1, [](drr_view &v) { std::memcpy(v.detector_v, v.detector_u, sizeof v.detector_u); },
+           "parallel axes");
+    refuse(DRR_ERR_GEOMETRY, 1,
+           [](drr_view &v) {
+               const double c = std::cos(0.01), s = std::sin(0.01);
+               const double u0 = v.detector_u[0], u2 = v.detector_u[2];
+               v.detector_v[0] = s * u0;
+               v.detector_v[1] = -c;
+               v.detector_v[2] = s * u2;
+           },
+           "non-orthogonal axes");
+    refuse(DRR_ERR_GEOMETRY, 1,
+           [](drr_view &v) {
+               for (int a = 0; a < 3; ++a)
+                   v.source_mm[a] = v.detector_center_mm[a] + 40.0 * v.detector_u[a] - 7.0 * v.detector_v[a];
+           },
+           "source on the detector plane");
+    CHECK(drr_set_view(scene.mem.ctx, 1, nullptr) == DRR_ERR_ARGUMENT);
+}
+
+TEST_CASE("drr_view_from_gantry refuses bad numbers and leaves its output alone") {
+    drr_view out;
+    std::memset(&out, 0x5A, sizeof out);
+    drr_view copy = out;
+    CHECK(drr_view_from_gantry(nan_value, 1500, 0, 8, 8, 1, &out) == DRR_ERR_NOT_FINITE);
+    CHECK(drr_view_from_gantry(1000, inf_value, 0, 8, 8, 1, &out) == DRR_ERR_NOT_FINITE);
+    CHECK(drr_view_from_gantry(1000, 1500, nan_value, 8, 8, 1, &out) == DRR_ERR_NOT_FINITE);
+    CHECK(drr_view_from_gantry(0, 1500, 0, 8, 8, 1, &out) == DRR_ERR_ARGUMENT);
+    CHECK(drr_view_from_gantry(1000, -5, 0, 8, 8, 1, &out) == DRR_ERR_ARGUMENT);
+    CHECK(drr_view_from_gantry(1000, 1500, 0, 0, 8, 1, &out) == DRR_ERR_ARGUMENT);
+    CHECK(drr_view_from_gantry(1000, 1500, 0, 8, 8, 0, &out) == DRR_ERR_ARGUMENT);
+    CHECK(drr_view_from_gantry(1000, 1500, 0, 8, 8, 1, nullptr) == DRR_ERR_ARGUMENT);
+    CHECK(std::memcmp(&out, &copy, sizeof out) == 0);
+}
+
+TEST_CASE("drr_render refuses bad calls and leaves the image untouched") {
+    Scene scene;
+    std::vector<float> image(200, sentinel);
+    auto refuse = [&](drr_status expected, int view, int32_t method, const drr_pose *pose, size_t len,
+                      const char *what) {
+        expect_refused(scene, expected, [&] { return drr_render(scene.mem.ctx, view, method, pose, image.data(), len); },
+                       what);
+        for (float p : image) REQUIRE(p == sentinel);
+    };
+    drr_pose nan_pose = scene.pose;
+    nan_pose.ry_deg = nan_value;
+    drr_pose inf_pose = scene.pose;
+    inf_pose.tz_mm = -inf_value;
+    refuse(DRR_ERR_NOT_FINITE, 0, DRR_METHOD_SIDDON, &nan_pose, 200, "NaN pose");
+    refuse(DRR_ERR_NOT_FINITE, 0, DRR_METHOD_SIDDON, &inf_pose, 200, "infinite pose");
+    refuse(DRR_ERR_ARGUMENT, 0, DRR_METHOD_SIDDON, nullptr, 200, "NULL pose");
+    refuse(DRR_ERR_ARGUMENT, 0, 0, &scene.pose, 200, "unknown method");
+    refuse(DRR_ERR_ARGUMENT, 0, 99, &scene.pose, 200, "unknown method");
+    refuse(DRR_ERR_UNSUPPORTED, 0, DRR_METHOD_TRILINEAR, &scene.pose, 200, "method not configured");
+    refuse(DRR_ERR_MEMORY, 0, DRR_METHOD_SIDDON, &scene.pose, 199, "image too small");
+    refuse(DRR_ERR_MEMORY, 0, DRR_METHOD_SIDDON, &scene.pose, 0, "empty image");
+    refuse(DRR_ERR_ARGUMENT, -1, DRR_METHOD_SIDDON, &scene.pose, 200, "negative view");
+    refuse(DRR_ERR_CAPACITY, 2, DRR_METHOD_SIDDON, &scene.pose, 200, "view beyond max_views");
+    refuse(DRR_ERR_STATE, 1, DRR_METHOD_SIDDON, &scene.pose, 200, "view never set");
+    CHECK(drr_render(scene.mem.ctx, 0, DRR_METHOD_SIDDON, &scene.pose, nullptr, 200) == DRR_ERR_ARGUMENT);
+    CHECK(drr_render(scene.mem.ctx, 0, DRR_METHOD_SIDDON, &scene.pose, image.data(), 200) == DRR_OK);
+}
+
+TEST_CASE("Every status has its own name") {
+    std::set<std::string> names;
+    for (drr_status s = DRR_OK; s >= DRR_ERR_INTERNAL; --s) {
+        const std::string name = drr_status_string(s);
+        CHECK(name.rfind("DRR_", 0) == 0);
+        names.insert(name);
+    }
+    CHECK(names.size() == size_t(1 - DRR_ERR_INTERNAL));
+    CHECK(std::string(drr_status_string(-1000)) == "unknown drr_status");
+    CHECK(std::string(drr_status_string(5)) == "unknown drr_status");
+}
