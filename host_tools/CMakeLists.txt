@@ -12,3 +12,18 @@ add_subdirectory(io)
 add_subdirectory(phantom)
 
 # --- programs ---
+add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/session.cpp)
+target_include_directories(drr_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(drr_tool_common PUBLIC drr::drr drr_io drr_phantom)
+
+add_executable(drr-render drr_render.cpp)
+target_link_libraries(drr-render PRIVATE drr_tool_common CLI11::CLI11)
+
+add_executable(drr-phantom drr_phantom.cpp)
+target_link_libraries(drr-phantom PRIVATE drr_tool_common CLI11::CLI11)
+
+add_executable(drr-bench drr_bench.cpp bench/machine.cpp bench/plastimatch_peer.cpp)
+target_include_directories(drr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(drr-bench PRIVATE drr_tool_common CLI11::CLI11)
+
+install(TARGETS drr-render drr-phantom drr-bench RUNTIME DESTINATION bin)

@@ -27,6 +27,10 @@ static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS
                   DRR_MAX_VIEWS == drr::max_views && DRR_MAX_DETECTOR_PIXELS == drr::max_detector_pixels,
               "limits must agree");
 
+static_assert(DRR_DEFAULT_MU_WATER_PER_MM == drr::default_mu_water_per_mm &&
+                  DRR_DEFAULT_AIR_THRESHOLD_HU == drr::default_air_threshold_hu,
+              "defaults must agree");
+
 drr_status to_c(Status status) { return drr_status(status); }
 
 // Reads a C config; false when it is absent or of another struct size.

@@ -11,10 +11,11 @@
 namespace drr {
 
 Status Context::init(void *memory, std::size_t bytes, const Config &config, Context **out) {
-    if (memory == nullptr || out == nullptr) return Status::argument;
+    if (out == nullptr) return Status::argument;
     Layout layout;
     const Status status = plan_layout(config, &layout);
     if (status != Status::ok) return status;
+    if (memory == nullptr) return Status::argument;
     if (reinterpret_cast<std::uintptr_t>(memory) % context_alignment != 0) return Status::alignment;
     if (bytes < layout.total) return Status::memory;
 

@@ -85,6 +85,10 @@ typedef int32_t drr_status;
 #define DRR_METHOD_SIDDON 1    /* exact radiological path (Siddon, incremental form of Jacobs et al.) */
 #define DRR_METHOD_TRILINEAR 2 /* fixed-step trilinear sampling, midpoint rule */
 
+/* Defaults that a 0 in drr_volume selects. */
+#define DRR_DEFAULT_MU_WATER_PER_MM 0.02
+#define DRR_DEFAULT_AIR_THRESHOLD_HU (-900.0)
+
 /* Voxel types of drr_volume.voxel_type. */
 #define DRR_VOXEL_I16_HU 1 /* int16 Hounsfield units; mu = mu_water * max(0, 1 + HU / 1000) */
 #define DRR_VOXEL_F32_MU 2 /* float32 attenuation per mm, used as is (finite, >= 0) */

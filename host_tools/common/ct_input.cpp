@@ -1,0 +1,65 @@
+#include "common/ct_input.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+
+#include "io/metaimage.hpp"
+#include "phantom/torso.hpp"
+
+namespace drr::tools {
+namespace {
+
+// Float HU to float mu, with the formula of DESIGN.md (the one the firmware applies to int16).
+void hu_to_mu(io::Volume &v, double mu_water) {
+    for (float &value : v.f32) value = float(mu_water * std::max(0.0, 1.0 + double(value) / 1000.0));
+}
+
+void short_to_float(io::Volume &v) {
+    v.f32.assign(v.i16.begin(), v.i16.end());
+    v.i16.clear();
+    v.i16.shrink_to_fit();
+    v.kind = io::VoxelKind::f32;
+}
+
+}  // namespace
+
+Units units_from_name(const std::string &name) {
+    if (name == "hu") return Units::hu;
+    if (name == "mu") return Units::mu;
+    throw std::invalid_argument("unknown units '" + name + "' (hu or mu)");
+}
+
+drr_volume describe(const io::Volume &v, double mu_water_per_mm, double air_threshold_hu) {
+    drr_volume volume;
+    std::memset(&volume, 0, sizeof volume);
+    for (int a = 0; a < 3; ++a) {
+        volume.dims[a] = v.dims[a];
+        volume.spacing_mm[a] = v.spacing_mm[a];
+        volume.origin_mm[a] = v.origin_mm[a];
+    }
+    volume.voxel_type = v.kind == io::VoxelKind::i16 ? DRR_VOXEL_I16_HU : DRR_VOXEL_F32_MU;
+    volume.voxels = v.data();
+    volume.mu_water_per_mm = mu_water_per_mm;
+    volume.air_threshold_hu = air_threshold_hu;
+    return volume;
+}
+
+CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, double air_threshold_hu) {
+    CtInput ct;
+    if (path.empty()) {
+        ct.voxels = phantom::make_torso({256, 256, 256}, {2.0, 2.0, 2.0});
+        ct.description = "default torso phantom 256x256x256 at 2 mm";
+        units = Units::hu;
+    } else {
+        ct.voxels = io::read_metaimage(path);
+        ct.description = path;
+    }
+    const double mu_water = mu_water_per_mm > 0.0 ? mu_water_per_mm : DRR_DEFAULT_MU_WATER_PER_MM;
+    if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32) hu_to_mu(ct.voxels, mu_water);
+    if (units == Units::mu && ct.voxels.kind == io::VoxelKind::i16) short_to_float(ct.voxels);
+    ct.volume = describe(ct.voxels, mu_water_per_mm, air_threshold_hu);
+    return ct;
+}
+
+}  // namespace drr::tools

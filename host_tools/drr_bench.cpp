@@ -1,0 +1,210 @@
+// drr-bench: ms per DRR of each method and thread count on the reference setup (256^3 CT at
+// 2 mm, 512^2 detector of 400 mm, SAD 1000, SID 1500, 8 gantry angles), optionally next to
+// Plastimatch's `drr` on the same volume, geometry and threads. Prints Markdown tables.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "bench/machine.hpp"
+#include "bench/plastimatch_peer.hpp"
+#include "common/ct_input.hpp"
+#include "common/parse.hpp"
+#include "common/session.hpp"
+
+namespace {
+
+using namespace drr::tools;
+using drr::bench::PeerGeometry;
+
+struct Options {
+    std::string ct;
+    std::string units = "hu";
+    double mu_water = 0.0;
+    std::string size = "512x512";
+    double detector_mm = 400.0;
+    double sad = 1000.0;
+    double sid = 1500.0;
+    int views = 8;
+    std::string angles;
+    std::string geometry = "gantry";
+    std::string threads = "1,2";
+    std::string methods = "siddon,trilinear";
+    double step = 0.0;
+    int repeats = 5;
+    bool plastimatch = false;
+    std::string work_dir;
+};
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::vector<double> view_angles(const Options &o) {
+    if (!o.angles.empty()) {
+        std::vector<double> angles;
+        for (int a : parse_int_list(o.angles, "--angles")) angles.push_back(double(a));
+        return angles;
+    }
+    std::vector<double> angles;
+    for (int v = 0; v < o.views; ++v) angles.push_back(360.0 * v / o.views);
+    return angles;
+}
+
+drr_view make_view(const Options &o, const PeerGeometry &g, double angle) {
+    if (o.geometry == "plastimatch") return drr::bench::plastimatch_view(g, angle);
+    drr_view view;
+    check(drr_view_from_gantry(o.sad, o.sid, angle, g.cols, g.rows, o.detector_mm / g.cols, &view),
+          "drr_view_from_gantry");
+    view.pixel_mm[1] = o.detector_mm / g.rows;
+    return view;
+}
+
+int run(const Options &o) {
+    if (o.geometry != "gantry" && o.geometry != "plastimatch")
+        throw std::invalid_argument("--geometry must be gantry or plastimatch");
+    const std::array<int, 2> size = parse_size(o.size);
+    const std::vector<int> thread_counts = parse_int_list(o.threads, "--threads");
+    std::vector<int32_t> methods;
+    for (const std::string &name : {std::string("siddon"), std::string("trilinear")})
+        if (o.methods.find(name) != std::string::npos) methods.push_back(method_from_name(name));
+    if (methods.empty()) throw std::invalid_argument("--methods names neither siddon nor trilinear");
+    const std::vector<double> angles = view_angles(o);
+
+    CtInput ct = load_ct(o.ct, units_from_name(o.units), o.mu_water, 0.0);
+    const std::array<double, 3> iso = ct.voxels.centre_mm();
+    PeerGeometry g;
+    g.sad_mm = o.sad;
+    g.sid_mm = o.sid;
+    g.cols = size[0];
+    g.rows = size[1];
+    g.detector_mm = o.detector_mm;
+    for (int a = 0; a < 3; ++a) g.isocenter_mm[a] = iso[a];
+
+    std::map<int, std::unique_ptr<Session>> sessions;
+    for (int threads : thread_counts) {
+        auto session = std::make_unique<Session>(make_config(threads, int(angles.size()), size[0], size[1],
+                                                             DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR, o.step));
+        session->set_volume(ct.volume, iso.data());
+        for (std::size_t v = 0; v < angles.size(); ++v) session->set_view(int(v), make_view(o, g, angles[v]));
+        sessions[threads] = std::move(session);
+    }
+
+    // Repeats outermost, so that a slow spell of this shared machine touches every row alike.
+    std::map<std::pair<int32_t, int>, std::vector<double>> ms;
+    std::vector<float> image;
+    const drr_pose identity{0, 0, 0, 0, 0, 0};
+    for (int r = 0; r < o.repeats; ++r)
+        for (int threads : thread_counts)
+            for (int32_t method : methods)
+                for (std::size_t v = 0; v < angles.size(); ++v) {
+                    const auto start = std::chrono::steady_clock::now();
+                    sessions[threads]->render(int(v), method, identity, image);
+                    ms[{method, threads}].push_back(
+                        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+                }
+
+    std::printf("Machine: %s\n", drr::bench::describe_machine().c_str());
+    std::printf("CT: %s (%dx%dx%d, %.3g x %.3g x %.3g mm, %s voxels); detector %dx%d, %.0f mm, SAD %.0f, SID %.0f; "
+                "%zu views (%s geometry); %d repeats\n\n",
+                ct.description.c_str(), ct.volume.dims[0], ct.volume.dims[1], ct.volume.dims[2],
+                ct.volume.spacing_mm[0], ct.volume.spacing_mm[1], ct.volume.spacing_mm[2],
+                ct.volume.voxel_type == DRR_VOXEL_I16_HU ? "int16 HU" : "float mu", size[0], size[1], o.detector_mm,
+                o.sad, o.sid, angles.size(), o.geometry.c_str(), o.repeats);
+    std::printf("| method | threads | median ms/DRR | min ms/DRR | speed-up | parallel efficiency |\n");
+    std::printf("|---|---|---|---|---|---|\n");
+    for (int32_t method : methods) {
+        const double base = median(ms[{method, thread_counts.front()}]);
+        for (int threads : thread_counts) {
+            const std::vector<double> &t = ms[{method, threads}];
+            const double speedup = base / median(t);
+            std::printf("| %s | %d | %.1f | %.1f | %.2f | %.0f%% |\n", method_name(method), threads, median(t),
+                        *std::min_element(t.begin(), t.end()), speedup,
+                        100.0 * speedup * thread_counts.front() / threads);
+        }
+    }
+
+    if (!o.plastimatch) return 0;
+    if (o.ct.empty()) throw std::invalid_argument("--plastimatch needs --ct (Plastimatch reads the file)");
+    if (!drr::bench::plastimatch_available()) {
+        std::printf("\nPlastimatch: not installed (apt-get install plastimatch), no comparison.\n");
+        return 0;
+    }
+    const std::string work = o.work_dir.empty() ? std::filesystem::temp_directory_path().string() + "/drr-bench-peer"
+                                                : o.work_dir;
+    std::filesystem::create_directories(work);
+    const std::string ct_path = std::filesystem::absolute(o.ct).string();
+    std::printf("\nPlastimatch `drr -i exact` on the same CT, geometry and threads (its own \"Total time\", "
+                "median over angles and repeats), beside this library's Siddon:\n\n");
+    std::printf("| threads | Plastimatch ms/DRR | this library, siddon ms/DRR | ratio | max |difference| / max value |\n");
+    std::printf("|---|---|---|---|---|\n");
+    for (int threads : thread_counts) {
+        std::vector<double> peer_ms;
+        double worst = 0.0;
+        for (int r = 0; r < std::min(o.repeats, 3); ++r)
+            for (std::size_t v = 0; v < angles.size(); ++v) {
+                const auto run = drr::bench::run_plastimatch(ct_path, g, angles[v], threads, work);
+                if (!run) throw std::runtime_error("plastimatch drr failed (see its output in " + work + ")");
+                peer_ms.push_back(run->seconds * 1000.0);
+                if (r > 0) continue;
+                sessions[threads]->render(int(v), DRR_METHOD_SIDDON, identity, image);
+                double peak = 0.0, diff = 0.0;
+                for (std::size_t p = 0; p < image.size(); ++p) {
+                    peak = std::max(peak, double(image[p]));
+                    diff = std::max(diff, std::abs(double(image[p]) - double(run->pixels[p])));
+                }
+                worst = std::max(worst, peak > 0 ? diff / peak : diff);
+            }
+        const double ours = median(ms[{DRR_METHOD_SIDDON, threads}]);
+        std::printf("| %d | %.1f | %.1f | %.1fx | %.2g |\n", threads, median(peer_ms), ours, median(peer_ms) / ours,
+                    worst);
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    Options o;
+    CLI::App app{"drr-bench: ms per DRR for each method and thread count (median of repeats), speed-up and "
+                 "parallel efficiency, optionally beside Plastimatch's drr. Prints Markdown."};
+    app.add_option("--ct", o.ct, "CT as MetaImage; without it, the default torso phantom (256^3 at 2 mm)")
+        ->check(CLI::ExistingFile);
+    app.add_option("--units", o.units, "what the CT's voxels hold: hu or mu")->capture_default_str();
+    app.add_option("--mu-water", o.mu_water, "mu of water per mm (0: 0.02; Plastimatch uses 0.022)")
+        ->capture_default_str();
+    app.add_option("--size", o.size, "detector COLSxROWS")->capture_default_str();
+    app.add_option("--detector", o.detector_mm, "detector side, mm")->capture_default_str();
+    app.add_option("--sad", o.sad, "source to isocentre, mm")->capture_default_str();
+    app.add_option("--sid", o.sid, "source to detector, mm")->capture_default_str();
+    app.add_option("--views", o.views, "gantry angles evenly spread over 360 degrees")
+        ->capture_default_str()
+        ->check(CLI::Range(1, DRR_MAX_VIEWS));
+    app.add_option("--angles", o.angles, "explicit gantry angles in whole degrees, e.g. 0,30,45,90");
+    app.add_option("--geometry", o.geometry,
+                   "gantry (rotation about room y, DESIGN.md) or plastimatch (rotation about z, its detector axes)")
+        ->capture_default_str();
+    app.add_option("--threads", o.threads, "thread counts to compare")->capture_default_str();
+    app.add_option("--methods", o.methods, "siddon,trilinear")->capture_default_str();
+    app.add_option("--step", o.step, "trilinear step, mm (0: smallest spacing)")->capture_default_str();
+    app.add_option("--repeats", o.repeats, "renders of every view per method and thread count")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1000));
+    app.add_flag("--plastimatch", o.plastimatch, "also run Plastimatch's drr (needs --ct) and compare images");
+    app.add_option("--work-dir", o.work_dir, "folder for Plastimatch's output files");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        return run(o);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "drr-bench: %s\n", e.what());
+        return 1;
+    }
+}
