@@ -1,0 +1,17 @@
+# drr_io: host-side file formats (MetaImage CT volumes, TIFF DRRs, PNG/TIFF previews).
+# Includes read "io/metaimage.hpp", so the include directory is host_tools/.
+add_library(drr_io STATIC
+  metaimage_header.cpp
+  metaimage_read.cpp
+  metaimage_write.cpp
+  zstream.cpp
+  tiff_file.cpp
+  tiff_read.cpp
+  tiff_write.cpp
+  preview.cpp
+  png_write.cpp
+)
+target_include_directories(drr_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_compile_features(drr_io PUBLIC cxx_std_17)
+# PUBLIC so that tests and tools can check files with the same libraries the writers use.
+target_link_libraries(drr_io PUBLIC TIFF::TIFF PNG::PNG ZLIB::ZLIB)
