@@ -35,7 +35,10 @@ TEST_CASE("Siddon: rays through a voxel-aligned box give mu times the chord leng
                               p0[2] + 2.0 * (through[2] - p0[2])};
         const double expected = double(mu) * chord_length(p0, p1, blo, bhi);
         const double got = siddon_line_integral(g, g.whole(), p0, p1);
-        REQUIRE(got == doctest::Approx(expected).epsilon(1e-9).scale(1e-12));
+        // Crossings are placed to 1e-9 of the ray's length (fixed point, 2^-44 per step).
+        const double ray = std::sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[1] - p0[1]) * (p1[1] - p0[1]) +
+                                     (p1[2] - p0[2]) * (p1[2] - p0[2]));
+        REQUIRE(std::abs(got - expected) <= 1e-9 * double(mu) * ray);
         if (expected > 0) ++hits;
     }
     CHECK(hits > 2000);

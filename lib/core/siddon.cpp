@@ -1,3 +1,16 @@
+// Exact radiological path: Siddon's plane crossings in the incremental form of Jacobs et al.
+//
+// Alpha, the position along the ray (0 at the source, 1 at the target), is held in fixed point,
+// alpha * 2^44 in an int64 (a resolution of 0.1 nm on a 1.5 m ray). The crossings of one axis' planes then form an exact lattice
+// first + j * step, and Jacobs' increment (alpha += step) yields the same integers wherever a
+// walk starts. Everything the walk decides is exact integer arithmetic: the number of crossings
+// is known before the loop starts, an axis that has crossed its last plane is never picked
+// again (its next crossing lies at or beyond the exit), and a walk clipped to the tissue box adds
+// exactly the segments that a walk over the whole grid adds there.
+//
+// For int16 HU voxels the sum of segment length x (HU + 1000) is an exact int64 as well
+// (lengths sum to at most 2^44, values are below 2^16), so the result does not depend on the
+// order of the additions at all. Float voxels are summed in double.
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -7,125 +20,134 @@
 namespace drr {
 namespace {
 
-constexpr double infinity = std::numeric_limits<double>::infinity();
+using Fixed = std::int64_t;
 
-// The walk along one axis: which voxel the ray is in, where it crosses the next plane.
-struct AxisWalk {
-    int index = 0;            // voxel index along the axis
-    int steps = 0;            // planes still to cross inside the clip box
-    std::ptrdiff_t step = 0;  // voxel offset of one step (+-stride)
-    double plane = 0;         // index of the next plane to cross
-    double plane_step = 0;    // +-1
-    double alpha0 = 0;        // alpha of plane 0
-    double alpha_per_plane = 0;
-    double next_alpha() const { return steps > 0 ? alpha0 + plane * alpha_per_plane : infinity; }
+constexpr double fixed_one = 17592186044416.0;             // 2^44: alpha 1
+constexpr Fixed fixed_end = Fixed(1) << 44;                // the target
+constexpr Fixed saturated = Fixed(1) << 45;                // alpha 2: beyond every decision
+constexpr Fixed never = std::numeric_limits<Fixed>::max();  // axis the ray runs parallel to
+
+Fixed to_fixed(double alpha) {
+    const double x = alpha * fixed_one;
+    if (!(x < double(saturated))) return saturated;
+    if (!(x > -double(saturated))) return -saturated;
+    return Fixed(x < 0.0 ? x - 0.5 : x + 0.5);
+}
+
+// The crossings of one axis' planes, in walk order: the j-th plane from `plane` (the first plane
+// ahead of the source) is crossed at alpha first + j * step.
+struct Lattice {
+    Fixed first = 0;
+    Fixed step = 1;
+    std::int64_t plane = 0;
+    int sign = 1;  // +1: planes plane, plane + 1, ...; -1: plane, plane - 1, ...
+
+    // Exact for every value within +-2^62; values beyond are saturated (they never decide anything).
+    Fixed at(std::int64_t j) const {
+        const double approx = double(first) + double(j) * double(step);
+        if (approx >= 2.0 * double(saturated)) return saturated;
+        if (approx <= -2.0 * double(saturated)) return -saturated;
+        return first + j * step;
+    }
+    std::int64_t index_of(std::int64_t plane_index) const { return (plane_index - plane) * sign; }
+
+    // Smallest j with at(j) > limit (or >= limit when `or_equal`). The double estimate is off by
+    // less than one for every geometry within the library's coordinate limits; two exact
+    // corrections each way settle it.
+    std::int64_t first_after(Fixed limit, bool or_equal) const {
+        const double q = (double(limit) - double(first)) / double(step);
+        std::int64_t j = std::int64_t(std::floor(q)) + (or_equal ? 0 : 1);
+        const auto beyond = [&](std::int64_t k) { return or_equal ? at(k) >= limit : at(k) > limit; };
+        for (int fix = 0; fix < 2 && beyond(j - 1); ++fix) --j;
+        for (int fix = 0; fix < 2 && !beyond(j); ++fix) ++j;
+        return j;
+    }
 };
 
-struct AxisSpan {
-    double alpha_min, alpha_max;
+struct Axis {
+    bool parallel = false;  // the ray does not move along this axis
+    Lattice lattice;
+    int index = 0;  // voxel along this axis at the start of the walk
+    Fixed next = never;
+    std::int64_t steps = 0;
+    std::ptrdiff_t stride = 0;
 };
 
-// Intersects the ray with the clip box's slab of one axis. Returns false when the ray runs
-// parallel to the axis and outside the slab.
-bool axis_span(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, double d, AxisWalk *walk,
-               AxisSpan *span) {
-    const double plane0 = grid.origin_mm[a] - 0.5 * grid.spacing_mm[a];
+// Sets up one axis for a ray from p0 along d. Returns false when the ray runs parallel to the
+// axis outside the clip box's slab. Writes the clip box's entry and exit along this axis.
+bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, double d, Axis *axis, Fixed *entry,
+                Fixed *exit) {
+    const double spacing = grid.spacing_mm[a];
+    const double plane0 = grid.origin_mm[a] - 0.5 * spacing;
+    const double c = (p0 - plane0) / spacing;  // source position in planes
     if (d == 0.0) {
-        const double c = (p0 - plane0) / grid.spacing_mm[a];
         if (!(c >= double(clip.lo[a]) && c < double(clip.hi[a] + 1))) return false;
-        walk->index = int(std::floor(c));
-        if (walk->index > clip.hi[a]) walk->index = clip.hi[a];
-        *span = {-infinity, infinity};
+        axis->parallel = true;
+        axis->index = int(c);
+        *entry = 0;
+        *exit = fixed_end;
         return true;
     }
-    const double inverse = 1.0 / d;
-    walk->alpha0 = (plane0 - p0) * inverse;
-    walk->alpha_per_plane = grid.spacing_mm[a] * inverse;
-    const double at_lo = walk->alpha0 + double(clip.lo[a]) * walk->alpha_per_plane;
-    const double at_hi = walk->alpha0 + double(clip.hi[a] + 1) * walk->alpha_per_plane;
-    *span = d > 0.0 ? AxisSpan{at_lo, at_hi} : AxisSpan{at_hi, at_lo};
+    Lattice &l = axis->lattice;
+    l.sign = d > 0.0 ? 1 : -1;
+    l.plane = d > 0.0 ? std::int64_t(std::floor(c)) + 1 : std::int64_t(std::ceil(c)) - 1;
+    l.first = to_fixed((plane0 + double(l.plane) * spacing - p0) / d);
+    l.step = to_fixed(spacing / std::abs(d));
+    if (l.step < 1) l.step = 1;
+    const std::int64_t entry_plane = d > 0.0 ? clip.lo[a] : clip.hi[a] + 1;
+    const std::int64_t exit_plane = d > 0.0 ? clip.hi[a] + 1 : clip.lo[a];
+    *entry = l.at(l.index_of(entry_plane));
+    *exit = l.at(l.index_of(exit_plane));
     return true;
 }
 
-int clamp_index(double value, int lo, int hi) {
-    if (!(value > double(lo))) return lo;
-    if (!(value < double(hi))) return hi;
-    return int(value);
+// Places an axis at alpha_in: its next crossing, its voxel, and how many planes it crosses
+// before alpha_out. The clamps keep every voxel inside the clip box even if the exact logic
+// above them were ever wrong; they do not bind for valid geometry.
+void start_axis(const VoxelGrid &grid, const IndexBox &clip, int a, Fixed alpha_in, Fixed alpha_out, Axis *axis) {
+    if (axis->parallel) return;
+    const Lattice &l = axis->lattice;
+    const std::int64_t next = l.first_after(alpha_in, false);
+    const std::int64_t end = l.first_after(alpha_out, true);
+    const std::int64_t last_crossed_plane = l.plane + (next - 1) * l.sign;
+    std::int64_t index = l.sign > 0 ? last_crossed_plane : last_crossed_plane - 1;
+    index = index < clip.lo[a] ? clip.lo[a] : index > clip.hi[a] ? clip.hi[a] : index;
+    const std::int64_t room = l.sign > 0 ? clip.hi[a] - index : index - clip.lo[a];
+    const std::int64_t steps = end > next ? end - next : 0;
+    axis->index = int(index);
+    axis->steps = steps < room ? steps : room;
+    axis->next = l.at(next);
+    axis->stride = grid.stride[a] * l.sign;
 }
 
-// Places the walk of one axis at alpha_in: voxel i is the one whose entry plane is crossed at or
-// before alpha_in and whose exit plane after it (the same voxel a walk from further out reaches).
-void start_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, double d, double alpha_in,
-                double alpha_out, AxisWalk *walk) {
-    walk->step = 0;
-    walk->steps = 0;
-    if (d == 0.0) return;
-    const double plane0 = grid.origin_mm[a] - 0.5 * grid.spacing_mm[a];
-    const double c_in = (p0 + alpha_in * d - plane0) / grid.spacing_mm[a];
-    const double c_out = (p0 + alpha_out * d - plane0) / grid.spacing_mm[a];
-    const int lo = clip.lo[a];
-    const int hi = clip.hi[a];
-    const auto alpha_at = [walk](int plane) { return walk->alpha0 + double(plane) * walk->alpha_per_plane; };
-    int first;
-    int last;
-    if (d > 0.0) {
-        first = clamp_index(std::floor(c_in), lo, hi);
-        if (first > lo && alpha_at(first) > alpha_in) --first;
-        if (first < hi && alpha_at(first + 1) <= alpha_in) ++first;
-        last = clamp_index(std::ceil(c_out) - 1.0, lo, hi);
-        walk->plane = double(first + 1);
-        walk->plane_step = 1.0;
-        walk->step = grid.stride[a];
-        walk->steps = last > first ? last - first : 0;
-    } else {
-        first = clamp_index(std::ceil(c_in) - 1.0, lo, hi);
-        if (first < hi && alpha_at(first + 1) > alpha_in) ++first;
-        if (first > lo && alpha_at(first) <= alpha_in) --first;
-        last = clamp_index(std::floor(c_out), lo, hi);
-        walk->plane = double(first);
-        walk->plane_step = -1.0;
-        walk->step = -grid.stride[a];
-        walk->steps = first > last ? first - last : 0;
-    }
-    walk->index = first;
-}
-
-template <typename Voxel, typename Value>
-double walk(const Voxel *voxels, std::ptrdiff_t offset, AxisWalk x, AxisWalk y, AxisWalk z, double alpha_in,
-            double alpha_out, Value value) {
-    double ax = x.next_alpha();
-    double ay = y.next_alpha();
-    double az = z.next_alpha();
-    double alpha = alpha_in;
-    double sum = 0.0;
-    // Exactly one plane crossing per iteration: the loop count is known before it starts.
-    for (int crossings = x.steps + y.steps + z.steps; crossings > 0; --crossings) {
-        const double value_here = value(voxels[offset]);
+// Sum of segment length (fixed point) x value; Sum is std::int64_t for int16 values, double for float.
+template <typename Sum, typename Voxel, typename Value>
+Sum walk(const Voxel *voxels, std::ptrdiff_t offset, const Axis &x, const Axis &y, const Axis &z, Fixed alpha,
+         Fixed alpha_out, Value value) {
+    Fixed ax = x.next, ay = y.next, az = z.next;
+    const Fixed dx = x.lattice.step, dy = y.lattice.step, dz = z.lattice.step;
+    Sum sum = 0;
+    // One plane crossing per iteration, their number known before the loop starts.
+    for (std::int64_t crossings = x.steps + y.steps + z.steps; crossings > 0; --crossings) {
+        const Sum here = value(voxels[offset]);
+        Fixed next;
         if (ax <= ay && ax <= az) {
-            sum += (ax - alpha) * value_here;
-            alpha = ax;
-            offset += x.step;
-            x.plane += x.plane_step;
-            --x.steps;
-            ax = x.next_alpha();
+            next = ax;
+            ax += dx;
+            offset += x.stride;
         } else if (ay <= az) {
-            sum += (ay - alpha) * value_here;
-            alpha = ay;
-            offset += y.step;
-            y.plane += y.plane_step;
-            --y.steps;
-            ay = y.next_alpha();
+            next = ay;
+            ay += dy;
+            offset += y.stride;
         } else {
-            sum += (az - alpha) * value_here;
-            alpha = az;
-            offset += z.step;
-            z.plane += z.plane_step;
-            --z.steps;
-            az = z.next_alpha();
+            next = az;
+            az += dz;
+            offset += z.stride;
         }
+        sum += Sum(next - alpha) * here;
+        alpha = next;
     }
-    sum += (alpha_out - alpha) * value(voxels[offset]);
-    return sum;
+    return sum + Sum(alpha_out - alpha) * value(voxels[offset]);
 }
 
 }  // namespace
@@ -134,29 +156,29 @@ double siddon_line_integral(const VoxelGrid &grid, const IndexBox &clip, const d
                             const double target[3]) {
     if (clip.empty()) return 0.0;
     const double d[3] = {target[0] - source[0], target[1] - source[1], target[2] - source[2]};
-    AxisWalk walks[3];
-    double alpha_in = 0.0;
-    double alpha_out = 1.0;
+    Axis axes[3];
+    Fixed alpha_in = 0;
+    Fixed alpha_out = fixed_end;
     for (int a = 0; a < 3; ++a) {
-        AxisSpan span;
-        if (!axis_span(grid, clip, a, source[a], d[a], &walks[a], &span)) return 0.0;
-        alpha_in = std::fmax(alpha_in, span.alpha_min);
-        alpha_out = std::fmin(alpha_out, span.alpha_max);
+        Fixed entry, exit;
+        if (!setup_axis(grid, clip, a, source[a], d[a], &axes[a], &entry, &exit)) return 0.0;
+        alpha_in = entry > alpha_in ? entry : alpha_in;
+        alpha_out = exit < alpha_out ? exit : alpha_out;
     }
-    if (!(alpha_in < alpha_out)) return 0.0;
-    for (int a = 0; a < 3; ++a) start_axis(grid, clip, a, source[a], d[a], alpha_in, alpha_out, &walks[a]);
+    if (alpha_in >= alpha_out) return 0.0;
+    for (int a = 0; a < 3; ++a) start_axis(grid, clip, a, alpha_in, alpha_out, &axes[a]);
 
     const std::ptrdiff_t offset =
-        walks[0].index * grid.stride[0] + walks[1].index * grid.stride[1] + walks[2].index * grid.stride[2];
-    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        axes[0].index * grid.stride[0] + axes[1].index * grid.stride[1] + axes[2].index * grid.stride[2];
     double sum;
     if (grid.voxel_type == VoxelType::i16_hu)
-        sum = walk(static_cast<const std::int16_t *>(grid.voxels), offset, walks[0], walks[1], walks[2], alpha_in,
-                   alpha_out, [](std::int16_t hu) { return double(hu_kernel_value(hu)); });
+        sum = double(walk<std::int64_t>(static_cast<const std::int16_t *>(grid.voxels), offset, axes[0], axes[1],
+                                        axes[2], alpha_in, alpha_out, hu_shifted));
     else
-        sum = walk(static_cast<const float *>(grid.voxels), offset, walks[0], walks[1], walks[2], alpha_in,
-                   alpha_out, [](float mu) { return double(mu); });
-    return sum * length * grid.mu_per_value;
+        sum = walk<double>(static_cast<const float *>(grid.voxels), offset, axes[0], axes[1], axes[2], alpha_in,
+                           alpha_out, [](float mu) { return double(mu); });
+    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    return sum * (length / fixed_one) * grid.mu_per_value;
 }
 
 }  // namespace drr

@@ -31,11 +31,12 @@ struct VoxelGrid {
     double min_spacing() const;
 };
 
-// Kernel value of an int16 HU voxel: HU + 1000, clamped at 0 (mu / (mu_water / 1000)).
-inline float hu_kernel_value(std::int16_t hu) {
-    const int shifted = int(hu) + 1000;
-    return float(shifted > 0 ? shifted : 0);
+// Kernel value of an int16 HU voxel: HU + 1000, clamped at 0 (mu / (mu_water / 1000)), 0..33767.
+inline std::int64_t hu_shifted(std::int16_t hu) {
+    const std::int64_t shifted = std::int64_t(hu) + 1000;
+    return shifted > 0 ? shifted : 0;
 }
+inline float hu_kernel_value(std::int16_t hu) { return float(hu_shifted(hu)); }
 
 // Checks the description (not the voxels) and builds the grid.
 Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out);
