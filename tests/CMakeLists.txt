@@ -13,3 +13,20 @@ function(drr_add_test name)
 endfunction()
 
 drr_add_test(test_core SOURCES test_siddon.cpp LIBS drr_core)
+drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp LIBS drr::drr)
+drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
+
+# A controller's view of drr.h, compiled as C99 (CMAKE_C_STANDARD 99, no extensions).
+add_executable(test_c_client test_c_client.c)
+target_link_libraries(test_c_client PRIVATE drr::drr m)
+add_test(NAME c_client COMMAND test_c_client)
+# Host-side tests: file formats, tools.
+if(DRR_BUILD_HOST_TOOLS)
+  drr_add_test(test_io SOURCES test_io.cpp LIBS drr_io)
+  drr_add_test(test_cli SOURCES test_cli.cpp LIBS drr_io)
+  target_compile_definitions(test_cli PRIVATE
+    DRR_PHANTOM_EXE="$<TARGET_FILE:drr-phantom>"
+    DRR_RENDER_EXE="$<TARGET_FILE:drr-render>"
+    DRR_BENCH_EXE="$<TARGET_FILE:drr-bench>")
+  add_dependencies(test_cli drr-phantom drr-render drr-bench)
+endif()
