@@ -49,11 +49,7 @@ double median(std::vector<double> v) {
 }
 
 std::vector<double> view_angles(const Options &o) {
-    if (!o.angles.empty()) {
-        std::vector<double> angles;
-        for (int a : parse_int_list(o.angles, "--angles")) angles.push_back(double(a));
-        return angles;
-    }
+    if (!o.angles.empty()) return parse_number_list(o.angles, "--angles");
     std::vector<double> angles;
     for (int v = 0; v < o.views; ++v) angles.push_back(360.0 * v / o.views);
     return angles;
@@ -188,7 +184,7 @@ int main(int argc, char **argv) {
     app.add_option("--views", o.views, "gantry angles evenly spread over 360 degrees")
         ->capture_default_str()
         ->check(CLI::Range(1, DRR_MAX_VIEWS));
-    app.add_option("--angles", o.angles, "explicit gantry angles in whole degrees, e.g. 0,30,45,90");
+    app.add_option("--angles", o.angles, "explicit gantry angles in degrees, e.g. 0,30,45,90");
     app.add_option("--geometry", o.geometry,
                    "gantry (rotation about room y, DESIGN.md) or plastimatch (rotation about z, its detector axes)")
         ->capture_default_str();

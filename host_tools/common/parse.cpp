@@ -66,6 +66,13 @@ drr_pose parse_pose(const std::string &text) {
     return drr_pose{v[0], v[1], v[2], v[3], v[4], v[5]};
 }
 
+std::vector<double> parse_number_list(const std::string &text, const std::string &what) {
+    std::vector<double> values;
+    for (const std::string &part : split(text, ',')) values.push_back(to_number(part, text, what));
+    if (values.empty()) throw std::invalid_argument(what + ": empty list");
+    return values;
+}
+
 std::vector<int> parse_int_list(const std::string &text, const std::string &what) {
     std::vector<int> values;
     for (const std::string &part : split(text, ',')) {

@@ -21,6 +21,9 @@ std::array<int, 2> parse_size(const std::string &text);
 // "rx,ry,rz,tx,ty,tz": degrees and mm.
 drr_pose parse_pose(const std::string &text);
 
+// "0,30,45.5": one or more finite numbers.
+std::vector<double> parse_number_list(const std::string &text, const std::string &what);
+
 // "1,2,4": positive integers.
 std::vector<int> parse_int_list(const std::string &text, const std::string &what);
 
