@@ -69,7 +69,7 @@ int main(int argc, char **argv) {
     CLI::App app{"drr-phantom: writes a CT phantom as MetaImage. torso: the embedded default CT, a synthetic adult "
                  "chest in int16 HU (x lateral, y head-foot, z anterior), centred on the origin. box: a voxel-aligned "
                  "box of --value in --background (HU for short, mu per mm for float). smooth: float mu, a sum of "
-                 "Gaussians."};
+                 "four smooth compact bumps, zero near the faces."};
     app.add_option("--kind", o.kind, "torso, box or smooth")->capture_default_str();
     app.add_option("--dims", o.dims, "voxels along x,y,z")->capture_default_str();
     app.add_option("--spacing", o.spacing, "voxel size along x,y,z, mm")->capture_default_str();
