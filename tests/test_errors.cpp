@@ -153,6 +153,14 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.origin_mm[0] = -inf_value; }, "inf origin");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &, double *iso) { iso[1] = nan_value; }, "NaN isocentre");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.voxel_type = 7; }, "unknown voxel type");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.spacing_mm[0] = 0.5 * DRR_MIN_SPACING_MM; },
+           "spacing below the limit");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.origin_mm[2] = 2.0 * DRR_MAX_COORDINATE_MM; },
+           "origin beyond the limit");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.spacing_mm[1] = 0.2 * DRR_MAX_COORDINATE_MM; },
+           "volume reaching beyond the limit");
+    refuse(DRR_ERR_ARGUMENT, [](drr_volume &, double *iso) { iso[0] = -1.5 * DRR_MAX_COORDINATE_MM; },
+           "isocentre beyond the limit");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.mu_water_per_mm = -0.02; }, "negative mu water");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.mu_water_per_mm = nan_value; }, "NaN mu water");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.air_threshold_hu = inf_value; }, "inf threshold");
@@ -210,6 +218,10 @@ TEST_CASE("drr_set_view refuses degenerate views with their own status") {
                    v.source_mm[a] = v.detector_center_mm[a] + 40.0 * v.detector_u[a] - 7.0 * v.detector_v[a];
            },
            "source on the detector plane");
+    refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.source_mm[0] = 1.1 * DRR_MAX_COORDINATE_MM; },
+           "source beyond the limit");
+    refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.pixel_mm[0] = DRR_MAX_COORDINATE_MM / 10.0; },
+           "detector wider than the limit");
     CHECK(drr_set_view(scene.mem.ctx, 1, nullptr) == DRR_ERR_ARGUMENT);
 }
 
@@ -243,6 +255,9 @@ TEST_CASE("drr_render refuses bad calls and leaves the image untouched") {
     inf_pose.tz_mm = -inf_value;
     refuse(DRR_ERR_NOT_FINITE, 0, DRR_METHOD_SIDDON, &nan_pose, 200, "NaN pose");
     refuse(DRR_ERR_NOT_FINITE, 0, DRR_METHOD_SIDDON, &inf_pose, 200, "infinite pose");
+    drr_pose far_pose = scene.pose;
+    far_pose.ty_mm = 2.0 * DRR_MAX_COORDINATE_MM;
+    refuse(DRR_ERR_ARGUMENT, 0, DRR_METHOD_SIDDON, &far_pose, 200, "translation beyond the limit");
     refuse(DRR_ERR_ARGUMENT, 0, DRR_METHOD_SIDDON, nullptr, 200, "NULL pose");
     refuse(DRR_ERR_ARGUMENT, 0, 0, &scene.pose, 200, "unknown method");
     refuse(DRR_ERR_ARGUMENT, 0, 99, &scene.pose, 200, "unknown method");

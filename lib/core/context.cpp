@@ -37,6 +37,8 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     if (isocenter_ct_mm == nullptr) return Status::argument;
     for (int a = 0; a < 3; ++a)
         if (!std::isfinite(isocenter_ct_mm[a])) return Status::not_finite;
+    for (int a = 0; a < 3; ++a)
+        if (std::abs(isocenter_ct_mm[a]) > max_coordinate_mm) return Status::argument;
     VoxelGrid grid;
     Status status = make_voxel_grid(volume, &grid);
     if (status != Status::ok) return status;

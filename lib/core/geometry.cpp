@@ -18,6 +18,12 @@ bool all_finite(const double *values, int count) {
 
 Vec3 vec(const double v[3]) { return Vec3(v[0], v[1], v[2]); }
 
+bool within_limits(const double *values, int count) {
+    for (int i = 0; i < count; ++i)
+        if (std::abs(values[i]) > max_coordinate_mm) return false;
+    return true;
+}
+
 }  // namespace
 
 Mat3 rotation_from_pose(const Pose &pose) {
@@ -30,7 +36,8 @@ Mat3 rotation_from_pose(const Pose &pose) {
 
 Status check_pose(const Pose &pose) {
     const double values[6] = {pose.rx_deg, pose.ry_deg, pose.rz_deg, pose.tx_mm, pose.ty_mm, pose.tz_mm};
-    return all_finite(values, 6) ? Status::ok : Status::not_finite;
+    if (!all_finite(values, 6)) return Status::not_finite;
+    return within_limits(values + 3, 3) ? Status::ok : Status::argument;
 }
 
 Status check_view(const ViewDesc &view, const Config &config) {
@@ -40,6 +47,9 @@ Status check_view(const ViewDesc &view, const Config &config) {
     if (view.cols < 1 || view.rows < 1 || !(view.pixel_mm[0] > 0.0) || !(view.pixel_mm[1] > 0.0))
         return Status::argument;
     if (view.cols > config.max_cols || view.rows > config.max_rows) return Status::capacity;
+    const double extent[2] = {double(view.cols) * view.pixel_mm[0], double(view.rows) * view.pixel_mm[1]};
+    if (!within_limits(view.source_mm, 3) || !within_limits(view.detector_center_mm, 3) || !within_limits(extent, 2))
+        return Status::argument;
 
     const Vec3 u = vec(view.detector_u);
     const Vec3 v = vec(view.detector_v);

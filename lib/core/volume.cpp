@@ -73,7 +73,10 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out) {
     if (desc.voxel_type != VoxelType::i16_hu && desc.voxel_type != VoxelType::f32_mu) return Status::argument;
     for (int a = 0; a < 3; ++a) {
         if (!std::isfinite(desc.spacing_mm[a]) || !std::isfinite(desc.origin_mm[a])) return Status::not_finite;
-        if (desc.dims[a] < 1 || !(desc.spacing_mm[a] > 0.0)) return Status::argument;
+        if (desc.dims[a] < 1 || !(desc.spacing_mm[a] >= min_spacing_mm)) return Status::argument;
+        const double far_face = desc.origin_mm[a] + double(desc.dims[a]) * desc.spacing_mm[a];
+        if (std::abs(desc.origin_mm[a]) > max_coordinate_mm || std::abs(far_face) > max_coordinate_mm)
+            return Status::argument;
     }
     if (!std::isfinite(desc.mu_water_per_mm) || !std::isfinite(desc.air_threshold_hu)) return Status::not_finite;
     if (desc.mu_water_per_mm < 0.0) return Status::argument;

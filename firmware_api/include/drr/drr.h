@@ -53,6 +53,12 @@ extern "C" {
 #define DRR_MAX_VIEWS 64
 /* Largest detector side, in pixels. */
 #define DRR_MAX_DETECTOR_PIXELS 16384
+/* Every coordinate (source, detector centre, detector extent, volume origin and extent,
+ * isocentre, pose translation) must lie within +-DRR_MAX_COORDINATE_MM, and voxel spacings
+ * within DRR_MIN_SPACING_MM..DRR_MAX_COORDINATE_MM: the exact ray walk is proven for these
+ * bounds (DRR_ERR_ARGUMENT outside them). */
+#define DRR_MAX_COORDINATE_MM 1.0e6
+#define DRR_MIN_SPACING_MM 1.0e-3
 
 #if defined(__GNUC__) || defined(__clang__)
 #define DRR_NODISCARD __attribute__((warn_unused_result))
@@ -63,7 +69,8 @@ extern "C" {
 /* Result of every call. 0 is success, failures are negative; values are never renumbered. */
 typedef int32_t drr_status;
 #define DRR_OK 0
-#define DRR_ERR_ARGUMENT (-1)    /* NULL pointer, zero or negative size, unknown enum value, wrong struct_size */
+#define DRR_ERR_ARGUMENT (-1)    /* NULL pointer, zero or negative size, unknown enum value, wrong struct_size,
+                                    a number outside the limits below */
 #define DRR_ERR_MEMORY (-2)      /* a buffer is smaller than the call needs */
 #define DRR_ERR_ALIGNMENT (-3)   /* context memory not DRR_CONTEXT_ALIGNMENT-byte aligned */
 #define DRR_ERR_STATE (-4)       /* call out of order: no context, no volume, or the view was never set */

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the build, the tests and the tools need. Safe to run again.
+# Usage: toolchain/setup.sh [--with-plastimatch]
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config   # toolchain
+  clang libomp-14-dev                            # the second compiler the tests build with
+  libeigen3-dev                                  # lib/: fixed-size geometry
+  doctest-dev                                    # tests/
+  libtiff-dev libpng-dev zlib1g-dev libcli11-dev # host_tools/
+)
+if [[ "${1:-}" == "--with-plastimatch" ]]; then
+  packages+=(plastimatch)                        # the peer drr-bench compares against
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+echo "setup: installing ${missing[*]}"
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
