@@ -34,6 +34,12 @@ Fixed to_fixed(double alpha) {
     return Fixed(x < 0.0 ? x - 0.5 : x + 0.5);
 }
 
+// floor() without a library call (x86-64 before SSE4.1 has no rounding instruction).
+std::int64_t floor_to_int(double x) {
+    const auto truncated = std::int64_t(x);
+    return truncated - (x < double(truncated) ? 1 : 0);
+}
+
 // The crossings of one axis' planes, in walk order: the j-th plane from `plane` (the first plane
 // ahead of the source) is crossed at alpha first + j * step.
 struct Lattice {
@@ -44,6 +50,8 @@ struct Lattice {
 
     // Exact for every value within +-2^62; values beyond are saturated (they never decide anything).
     Fixed at(std::int64_t j) const {
+        // Small j (every plane of a ray within the limits) needs no overflow check: step <= 2^45.
+        if (j >= -(std::int64_t(1) << 16) && j <= (std::int64_t(1) << 16)) return first + j * step;
         const double approx = double(first) + double(j) * double(step);
         if (approx >= 2.0 * double(saturated)) return saturated;
         if (approx <= -2.0 * double(saturated)) return -saturated;
@@ -51,16 +59,14 @@ struct Lattice {
     }
     std::int64_t index_of(std::int64_t plane_index) const { return (plane_index - plane) * sign; }
 
-    // Smallest j with at(j) > limit (or >= limit when `or_equal`). The double estimate is off by
-    // less than one for every geometry within the library's coordinate limits; two exact
-    // corrections each way settle it.
+    // Smallest j with at(j) > limit (or >= limit when `or_equal`). Within the library's coordinate
+    // limits the double estimate is off by far less than one plane, so one exact correction
+    // settles it.
     std::int64_t first_after(Fixed limit, bool or_equal) const {
-        const double q = (double(limit) - double(first)) / double(step);
-        std::int64_t j = std::int64_t(std::floor(q)) + (or_equal ? 0 : 1);
+        const std::int64_t j = floor_to_int((double(limit) - double(first)) / double(step)) + (or_equal ? 0 : 1);
         const auto beyond = [&](std::int64_t k) { return or_equal ? at(k) >= limit : at(k) > limit; };
-        for (int fix = 0; fix < 2 && beyond(j - 1); ++fix) --j;
-        for (int fix = 0; fix < 2 && !beyond(j); ++fix) ++j;
-        return j;
+        if (beyond(j - 1)) return j - 1;
+        return beyond(j) ? j : j + 1;
     }
 };
 
@@ -90,7 +96,7 @@ bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, d
     }
     Lattice &l = axis->lattice;
     l.sign = d > 0.0 ? 1 : -1;
-    l.plane = d > 0.0 ? std::int64_t(std::floor(c)) + 1 : std::int64_t(std::ceil(c)) - 1;
+    l.plane = d > 0.0 ? floor_to_int(c) + 1 : -floor_to_int(-c) - 1;
     l.first = to_fixed((plane0 + double(l.plane) * spacing - p0) / d);
     l.step = to_fixed(spacing / std::abs(d));
     if (l.step < 1) l.step = 1;
