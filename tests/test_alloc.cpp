@@ -25,6 +25,9 @@ void __libc_free(void *);
 namespace {
 
 std::atomic<bool> counting{false};
+// The compiler may drop a malloc/free or new/delete pair whose pointer goes nowhere; the control
+// tests' pointers escape through this volatile, so their calls happen.
+void *volatile escaped = nullptr;
 std::atomic<long> heap_calls{0};
 
 void note() {
@@ -93,6 +96,7 @@ void malloc_in_every_thread() {
 #pragma omp parallel num_threads(2)
     {
         void *p = std::malloc(32);
+        if (p == escaped) std::abort();  // never: makes the pointer observable
         std::free(p);
     }
 }
@@ -100,9 +104,19 @@ void malloc_in_every_thread() {
 }  // namespace
 
 TEST_CASE("The counter sees heap calls of this thread and of OpenMP's threads") {
-    CHECK(heap_calls_during([] { std::free(std::malloc(16)); }) == 1);
-    CHECK(heap_calls_during([] { delete new int(3); }) == 1);
-    CHECK(heap_calls_during([] { std::vector<int> v(100); }) == 1);
+    CHECK(heap_calls_during([] {
+              escaped = std::malloc(16);
+              std::free(escaped);
+          }) == 1);
+    CHECK(heap_calls_during([] {
+              int *p = new int(3);
+              escaped = p;
+              delete p;
+          }) == 1);
+    CHECK(heap_calls_during([] {
+              std::vector<int> v(100);
+              escaped = v.data();
+          }) == 1);
     const long in_team = heap_calls_during(malloc_in_every_thread);
     CHECK(in_team >= 2);
 }
