@@ -8,6 +8,8 @@ add_library(drr_core STATIC
   core/siddon.cpp
   core/threads.cpp
   core/trilinear.cpp
+  core/trilinear_avx2.cpp
+  core/trilinear_packet.cpp
   core/volume.cpp)
 target_include_directories(drr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr_core PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -15,7 +15,8 @@ double siddon_line_integral(const VoxelGrid &grid, const IndexBox &clip, const d
 
 // Fixed-step trilinear sampling, midpoint rule: samples sit at (k + 1/2) * step_mm from the
 // source, each weighted by the length of its step inside the volume box. Samples are fixed by
-// the ray alone; the clip box only skips samples whose trilinear stencil is all air.
+// the ray alone; the clip box only skips samples whose trilinear stencil is all air. One ray at a
+// time, in double: the reference for the packet kernel (trilinear_packet.hpp), which renders.
 double trilinear_line_integral(const VoxelGrid &grid, const IndexBox &clip, double step_mm, const double source[3],
                                const double target[3]);
 

@@ -3,34 +3,12 @@
 #include <cstdint>
 
 #include "raycast.hpp"
+#include "trilinear_ray.hpp"
 
 namespace drr {
 namespace {
 
-struct Interval {
-    double begin, end;  // in mm from the source
-    bool empty() const { return !(begin < end); }
-};
-
-// Part of the ray from the source (length `length`, unit direction `u`) inside the box of voxel
-// centres lo - margin .. hi + margin (in voxels) on every axis.
-Interval clip_to_box(const VoxelGrid &grid, const IndexBox &box, double margin, const double p0[3],
-                     const double u[3], double length) {
-    Interval t{0.0, length};
-    for (int a = 0; a < 3; ++a) {
-        const double low = grid.origin_mm[a] + (double(box.lo[a]) - margin) * grid.spacing_mm[a];
-        const double high = grid.origin_mm[a] + (double(box.hi[a]) + margin) * grid.spacing_mm[a];
-        if (u[a] == 0.0) {
-            if (!(p0[a] >= low && p0[a] < high)) return Interval{0.0, 0.0};
-            continue;
-        }
-        const double t_low = (low - p0[a]) / u[a];
-        const double t_high = (high - p0[a]) / u[a];
-        t.begin = std::fmax(t.begin, std::fmin(t_low, t_high));
-        t.end = std::fmin(t.end, std::fmax(t_low, t_high));
-    }
-    return t;
-}
+using namespace trilinear_detail;
 
 // Lower stencil index and weight of the upper neighbour along one axis, clamped so that the
 // field is constant between the outermost voxel centres and the volume faces.
@@ -80,31 +58,21 @@ float sample_inside(const Voxel *voxels, std::ptrdiff_t sy, std::ptrdiff_t sz, c
 
 template <typename Voxel, typename Value>
 double integrate(const Voxel *voxels, const VoxelGrid &grid, const IndexBox &clip, double step, const double p0[3],
-                 const double u[3], double length, Value value) {
-    const Interval inside = clip_to_box(grid, grid.whole(), 0.5, p0, u, length);
-    if (inside.empty()) return 0.0;
-    // Beyond 1.5 voxels outside the clip box every stencil reads air only.
-    const Interval tissue = clip_to_box(grid, clip, 1.5, p0, u, length);
-    if (tissue.empty()) return 0.0;
-
-    const double first = std::floor(inside.begin / step);
-    const double last = std::ceil(inside.end / step) - 1.0;
-    const double from = std::fmax(first, std::floor(tissue.begin / step));
-    const double to = std::fmin(last, std::ceil(tissue.end / step) - 1.0);
+                 const Ray &ray, Value value) {
+    RaySamples samples;
+    if (!plan_samples(source_faces(grid, clip, p0), 1.0 / step, ray, &samples)) return 0.0;
 
     double c0[3];
     double dc[3];
     for (int a = 0; a < 3; ++a) {
         c0[a] = (p0[a] - grid.origin_mm[a]) / grid.spacing_mm[a];
-        dc[a] = u[a] / grid.spacing_mm[a];
+        dc[a] = ray.u[a] / grid.spacing_mm[a];
     }
     const double inner[3] = {double(grid.dims[0] - 1), double(grid.dims[1] - 1), double(grid.dims[2] - 1)};
     double sum = 0.0;
     // Sample count is (to - from + 1): fixed by the ray before the loop starts.
-    for (double k = from; k <= to; k += 1.0) {
-        double weight = step;
-        if (k == first || k == last)
-            weight = std::fmin((k + 1.0) * step, inside.end) - std::fmax(k * step, inside.begin);
+    for (double k = samples.from; k <= samples.to; k += 1.0) {
+        const double weight = sample_weight(samples, step, k);
         const double t = (k + 0.5) * step;
         const double c[3] = {c0[0] + t * dc[0], c0[1] + t * dc[1], c0[2] + t * dc[2]};
         const bool inside = c[0] >= 0.0 && c[0] < inner[0] && c[1] >= 0.0 && c[1] < inner[1] && c[2] >= 0.0 &&
@@ -121,16 +89,14 @@ double integrate(const Voxel *voxels, const VoxelGrid &grid, const IndexBox &cli
 double trilinear_line_integral(const VoxelGrid &grid, const IndexBox &clip, double step_mm, const double source[3],
                                const double target[3]) {
     if (clip.empty()) return 0.0;
-    const double d[3] = {target[0] - source[0], target[1] - source[1], target[2] - source[2]};
-    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    if (!(length > 0.0)) return 0.0;
-    const double u[3] = {d[0] / length, d[1] / length, d[2] / length};
+    Ray ray;
+    if (!make_ray(source, target, &ray)) return 0.0;
     double sum;
     if (grid.voxel_type == VoxelType::i16_hu)
-        sum = integrate(static_cast<const std::int16_t *>(grid.voxels), grid, clip, step_mm, source, u, length,
+        sum = integrate(static_cast<const std::int16_t *>(grid.voxels), grid, clip, step_mm, source, ray,
                         [](std::int16_t hu) { return hu_kernel_value(hu); });
     else
-        sum = integrate(static_cast<const float *>(grid.voxels), grid, clip, step_mm, source, u, length,
+        sum = integrate(static_cast<const float *>(grid.voxels), grid, clip, step_mm, source, ray,
                         [](float mu) { return mu; });
     return sum * grid.mu_per_value;
 }
