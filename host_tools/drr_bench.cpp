@@ -96,6 +96,7 @@ int run(const Options &o) {
 
     // Repeats outermost, so that a slow spell of this shared machine touches every row alike.
     std::map<std::pair<int32_t, int>, std::vector<double>> ms;
+    std::map<std::pair<int32_t, std::size_t>, std::vector<double>> ms_by_view;  // at the last thread count
     std::vector<float> image;
     const drr_pose identity{0, 0, 0, 0, 0, 0};
     for (int r = 0; r < o.repeats; ++r)
@@ -104,8 +105,10 @@ int run(const Options &o) {
                 for (std::size_t v = 0; v < angles.size(); ++v) {
                     const auto start = std::chrono::steady_clock::now();
                     sessions[threads]->render(int(v), method, identity, image);
-                    ms[{method, threads}].push_back(
-                        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+                    const double elapsed =
+                        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+                    ms[{method, threads}].push_back(elapsed);
+                    if (threads == thread_counts.back()) ms_by_view[{method, v}].push_back(elapsed);
                 }
 
     std::printf("Machine: %s\n", drr::bench::describe_machine().c_str());
@@ -126,6 +129,18 @@ int run(const Options &o) {
                         *std::min_element(t.begin(), t.end()), speedup,
                         100.0 * speedup * thread_counts.front() / threads);
         }
+    }
+
+    std::printf("\nPer view at %d thread%s (median ms/DRR):\n\n| gantry angle |", thread_counts.back(),
+                thread_counts.back() == 1 ? "" : "s");
+    for (int32_t method : methods) std::printf(" %s |", method_name(method));
+    std::printf("\n|---|");
+    for (std::size_t m = 0; m < methods.size(); ++m) std::printf("---|");
+    std::printf("\n");
+    for (std::size_t v = 0; v < angles.size(); ++v) {
+        std::printf("| %g |", angles[v]);
+        for (int32_t method : methods) std::printf(" %.1f |", median(ms_by_view[{method, v}]));
+        std::printf("\n");
     }
 
     if (!o.plastimatch) return 0;

@@ -15,6 +15,18 @@ void hu_to_mu(io::Volume &v, double mu_water) {
     for (float &value : v.f32) value = float(mu_water * std::max(0.0, 1.0 + double(value) / 1000.0));
 }
 
+// Float HU that are whole numbers within int16 (as Plastimatch and most scanners write them)
+// become int16 HU without loss: half the memory, and the exact integer path of the firmware.
+bool float_hu_to_short(io::Volume &v) {
+    for (float value : v.f32)
+        if (!(value >= -32768.0f && value <= 32767.0f) || value != float(int(value))) return false;
+    v.i16.assign(v.f32.begin(), v.f32.end());
+    v.f32.clear();
+    v.f32.shrink_to_fit();
+    v.kind = io::VoxelKind::i16;
+    return true;
+}
+
 void short_to_float(io::Volume &v) {
     v.f32.assign(v.i16.begin(), v.i16.end());
     v.i16.clear();
@@ -56,7 +68,8 @@ CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, do
         ct.description = path;
     }
     const double mu_water = mu_water_per_mm > 0.0 ? mu_water_per_mm : DRR_DEFAULT_MU_WATER_PER_MM;
-    if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32) hu_to_mu(ct.voxels, mu_water);
+    if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32 && !float_hu_to_short(ct.voxels))
+        hu_to_mu(ct.voxels, mu_water);
     if (units == Units::mu && ct.voxels.kind == io::VoxelKind::i16) short_to_float(ct.voxels);
     ct.volume = describe(ct.voxels, mu_water_per_mm, air_threshold_hu);
     return ct;

@@ -21,8 +21,9 @@ struct CtInput {
 };
 
 // Reads `path` (MetaImage), or makes the default torso phantom (256^3 at 2 mm) when path is
-// empty. int16 files in HU are passed as they are; float files in HU are converted to mu with
-// mu_water; files in mu are used as mu (int16 ones converted to float).
+// empty. int16 files in HU are passed as they are; float files in HU become int16 HU when every
+// value is a whole number within int16 (no loss), else mu with mu_water; files in mu are used as
+// mu (int16 ones converted to float).
 // mu_water_per_mm: 0 for the library default. air_threshold_hu: 0 for the library default.
 CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, double air_threshold_hu);
 
