@@ -155,7 +155,7 @@ int run(const Options &o) {
     const std::string ct_path = std::filesystem::absolute(o.ct).string();
     std::printf("\nPlastimatch `drr -i exact` on the same CT, geometry and threads (its own \"Total time\", "
                 "median over angles and repeats), beside this library's Siddon:\n\n");
-    std::printf("| threads | Plastimatch ms/DRR | this library, siddon ms/DRR | ratio | max |difference| / max value |\n");
+    std::printf("| threads | Plastimatch ms/DRR | this library, siddon ms/DRR | ratio | largest difference / largest value |\n");
     std::printf("|---|---|---|---|---|\n");
     for (int threads : thread_counts) {
         std::vector<double> peer_ms;

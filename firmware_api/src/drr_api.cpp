@@ -60,8 +60,10 @@ drr::VolumeDesc to_core(const drr_volume &v) {
     return out;
 }
 
-drr::ViewDesc to_core(const drr_view &v) {
-    drr::ViewDesc out;
+// drr_view and drr::ViewDesc have the same fields; this copies either into the other.
+template <typename To, typename From>
+To copy_view(const From &v) {
+    To out;
     for (int a = 0; a < 3; ++a) {
         out.source_mm[a] = v.source_mm[a];
         out.detector_center_mm[a] = v.detector_center_mm[a];
@@ -127,7 +129,7 @@ drr_status drr_set_volume(drr_context *ctx, const drr_volume *volume, const doub
 drr_status drr_set_view(drr_context *ctx, int32_t index, const drr_view *view) {
     if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
     if (view == nullptr) return DRR_ERR_ARGUMENT;
-    return to_c(core(ctx)->set_view(index, to_core(*view)));
+    return to_c(core(ctx)->set_view(index, copy_view<drr::ViewDesc>(*view)));
 }
 
 drr_status drr_view_from_gantry(double sad_mm, double sid_mm, double gantry_deg, int32_t cols, int32_t rows,
@@ -136,18 +138,7 @@ drr_status drr_view_from_gantry(double sad_mm, double sid_mm, double gantry_deg,
     drr::ViewDesc view;
     const Status status = drr::view_from_gantry(sad_mm, sid_mm, gantry_deg, cols, rows, pixel_mm, &view);
     if (status != Status::ok) return to_c(status);
-    drr_view result;
-    for (int a = 0; a < 3; ++a) {
-        result.source_mm[a] = view.source_mm[a];
-        result.detector_center_mm[a] = view.detector_center_mm[a];
-        result.detector_u[a] = view.detector_u[a];
-        result.detector_v[a] = view.detector_v[a];
-    }
-    result.pixel_mm[0] = view.pixel_mm[0];
-    result.pixel_mm[1] = view.pixel_mm[1];
-    result.cols = view.cols;
-    result.rows = view.rows;
-    *out = result;
+    *out = copy_view<drr_view>(view);
     return DRR_OK;
 }
 
