@@ -108,8 +108,10 @@ bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, d
 }
 
 // Places an axis at alpha_in: its next crossing, its voxel, and how many planes it crosses
-// before alpha_out. The clamps keep every voxel inside the clip box even if the exact logic
-// above them were ever wrong; they do not bind for valid geometry.
+// before alpha_out. The clamps keep the first voxel and the crossing count inside the clip box;
+// they do not bind for geometry within the limits. That each axis then steps only within the box
+// follows from the exact lattice: its crossings after the last one counted lie at or beyond
+// alpha_out, later than every crossing still to come.
 void start_axis(const VoxelGrid &grid, const IndexBox &clip, int a, Fixed alpha_in, Fixed alpha_out, Axis *axis) {
     if (axis->parallel) return;
     const Lattice &l = axis->lattice;

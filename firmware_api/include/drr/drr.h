@@ -152,8 +152,8 @@ typedef struct drr_pose {
 } drr_pose;
 
 /* Opaque context: lives in the memory given to drr_context_init(). It holds no pointers into
- * itself, so a context may be copied bytewise to another 64-byte aligned buffer of the same size
- * (the copy then needs its own thread warm-up: call drr_context_init() on it instead, if in doubt). */
+ * itself, so it may be copied bytewise to another DRR_CONTEXT_ALIGNMENT-aligned buffer of the
+ * same size; the copy borrows the same voxels and renders on the same thread team. */
 typedef struct drr_context drr_context;
 
 /* Name of a status ("DRR_ERR_RANGE: ..."), a static string; never NULL, also for unknown values. */
