@@ -162,3 +162,30 @@ TEST_CASE("Siddon: box phantom DRRs match the closed form at every gantry angle 
             }
     }
 }
+
+TEST_CASE("Siddon: a source far away from a grid of fine voxels still gives the chord length") {
+    // 100^3 voxels of 1e-3 mm (y: 1.37e-3) with mu 1, sources up to 1e6 mm away, oblique rays:
+    // alpha is measured along the part of the ray inside the grid, so the lattice does not drift.
+    const std::array<int, 3> dims{100, 100, 100};
+    const std::array<double, 3> spacing{1e-3, 1.37e-3, 1e-3};
+    const std::array<double, 3> origin{-0.0495, -0.067815, -0.0495};
+    const auto voxels = box_voxels<float>(dims, {0, 0, 0}, {99, 99, 99}, 1.0f, 1.0f);
+    const VoxelGrid g = grid_of(describe(dims, spacing, origin, VoxelType::f32_mu, voxels.data()));
+    double blo[3], bhi[3];
+    box_extent(g, {0, 0, 0}, {99, 99, 99}, blo, bhi);
+    std::mt19937 rng(99);
+    std::uniform_real_distribution<double> across(-0.05, 0.05), angle(0.2, 1.3);
+    for (double distance : {1e3, 1e5, 1e6}) {
+        double worst = 0.0;
+        for (int n = 0; n < 500; ++n) {
+            const double a = angle(rng);
+            const double p0[3] = {distance * std::sin(a), across(rng), distance * std::cos(a)};
+            const double through[3] = {across(rng), across(rng), across(rng)};
+            const double p1[3] = {2.0 * through[0] - p0[0], 2.0 * through[1] - p0[1], 2.0 * through[2] - p0[2]};
+            const double expected = chord_length(p0, p1, blo, bhi);
+            worst = std::max(worst, std::abs(siddon_line_integral(g, g.whole(), p0, p1) - expected));
+        }
+        MESSAGE("source at ", distance, " mm: worst error ", worst, " mm in a 0.1 mm cube");
+        CHECK(worst < 1e-9);
+    }
+}

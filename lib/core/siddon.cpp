@@ -1,7 +1,8 @@
 // Exact radiological path: Siddon's plane crossings in the incremental form of Jacobs et al.
 //
-// Alpha, the position along the ray (0 at the source, 1 at the target), is held in fixed point,
-// alpha * 2^44 in an int64 (a resolution of 0.1 nm on a 1.5 m ray). The crossings of one axis' planes then form an exact lattice
+// Alpha, the position along the part of the ray inside the grid (0 where the ray enters the
+// grid's box or at the source, 1 where it leaves or at the target), is held in fixed point,
+// alpha * 2^44 in an int64: at least 2^28 steps per voxel for any grid within the limits. The crossings of one axis' planes then form an exact lattice
 // first + j * step, and Jacobs' increment (alpha += step) yields the same integers wherever a
 // walk starts. Everything the walk decides is exact integer arithmetic: the number of crossings
 // is known before the loop starts, an axis that has crossed its last plane is never picked
@@ -48,7 +49,9 @@ struct Lattice {
     std::int64_t plane = 0;
     int sign = 1;  // +1: planes plane, plane + 1, ...; -1: plane, plane - 1, ...
 
-    // Exact for every value within +-2^62; values beyond are saturated (they never decide anything).
+    // Exact for |j| <= 2^16 (every plane of a grid within the limits) and for values within
+    // +-2^62; beyond, values are saturated. Only values in [0, 2^44] decide anything, and both the
+    // exact and the saturated values outside that range lie on its correct side.
     Fixed at(std::int64_t j) const {
         // Small j (every plane of a ray within the limits) needs no overflow check: step <= 2^45.
         if (j >= -(std::int64_t(1) << 16) && j <= (std::int64_t(1) << 16)) return first + j * step;
@@ -79,14 +82,39 @@ struct Axis {
     std::ptrdiff_t stride = 0;
 };
 
+// The part of the ray p0 + t d, t in [0, 1], inside the whole grid's box, which alpha measures.
+// It depends on the ray and the grid alone, never on the clip box.
+struct GridSpan {
+    double t_begin, t_end;
+};
+
+bool grid_span(const VoxelGrid &grid, const double p0[3], const double d[3], GridSpan *span) {
+    double t_begin = 0.0, t_end = 1.0;
+    for (int a = 0; a < 3; ++a) {
+        const double low = grid.origin_mm[a] - 0.5 * grid.spacing_mm[a];
+        const double high = low + double(grid.dims[a]) * grid.spacing_mm[a];
+        if (d[a] == 0.0) {
+            if (!(p0[a] >= low && p0[a] < high)) return false;
+            continue;
+        }
+        const double t_low = (low - p0[a]) / d[a], t_high = (high - p0[a]) / d[a];
+        t_begin = std::fmax(t_begin, std::fmin(t_low, t_high));
+        t_end = std::fmin(t_end, std::fmax(t_low, t_high));
+    }
+    *span = {t_begin, t_end};
+    return t_begin < t_end;
+}
+
 // Sets up one axis for a ray from p0 along d. Returns false when the ray runs parallel to the
 // axis outside the clip box's slab. Writes the clip box's entry and exit along this axis.
-bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, double d, Axis *axis, Fixed *entry,
-                Fixed *exit) {
+// The lattice starts at the first plane at or after the start of the grid span, so that its
+// index j stays below the grid's size and the rounding of `step` drifts by at most dims / 2 units.
+bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, double d, const GridSpan &span,
+                Axis *axis, Fixed *entry, Fixed *exit) {
     const double spacing = grid.spacing_mm[a];
     const double plane0 = grid.origin_mm[a] - 0.5 * spacing;
-    const double c = (p0 - plane0) / spacing;  // source position in planes
     if (d == 0.0) {
+        const double c = (p0 - plane0) / spacing;  // position in planes
         if (!(c >= double(clip.lo[a]) && c < double(clip.hi[a] + 1))) return false;
         axis->parallel = true;
         axis->index = int(c);
@@ -94,11 +122,13 @@ bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, d
         *exit = fixed_end;
         return true;
     }
+    const double per_t = 1.0 / (span.t_end - span.t_begin);  // alpha per unit of t
+    const double c = (p0 + span.t_begin * d - plane0) / spacing;  // where the span starts, in planes
     Lattice &l = axis->lattice;
     l.sign = d > 0.0 ? 1 : -1;
     l.plane = d > 0.0 ? floor_to_int(c) + 1 : -floor_to_int(-c) - 1;
-    l.first = to_fixed((plane0 + double(l.plane) * spacing - p0) / d);
-    l.step = to_fixed(spacing / std::abs(d));
+    l.first = to_fixed(((plane0 + double(l.plane) * spacing - p0) / d - span.t_begin) * per_t);
+    l.step = to_fixed(spacing / std::abs(d) * per_t);
     if (l.step < 1) l.step = 1;
     const std::int64_t entry_plane = d > 0.0 ? clip.lo[a] : clip.hi[a] + 1;
     const std::int64_t exit_plane = d > 0.0 ? clip.hi[a] + 1 : clip.lo[a];
@@ -164,12 +194,14 @@ double siddon_line_integral(const VoxelGrid &grid, const IndexBox &clip, const d
                             const double target[3]) {
     if (clip.empty()) return 0.0;
     const double d[3] = {target[0] - source[0], target[1] - source[1], target[2] - source[2]};
+    GridSpan span;
+    if (!grid_span(grid, source, d, &span)) return 0.0;
     Axis axes[3];
     Fixed alpha_in = 0;
     Fixed alpha_out = fixed_end;
     for (int a = 0; a < 3; ++a) {
         Fixed entry, exit;
-        if (!setup_axis(grid, clip, a, source[a], d[a], &axes[a], &entry, &exit)) return 0.0;
+        if (!setup_axis(grid, clip, a, source[a], d[a], span, &axes[a], &entry, &exit)) return 0.0;
         alpha_in = entry > alpha_in ? entry : alpha_in;
         alpha_out = exit < alpha_out ? exit : alpha_out;
     }
@@ -185,7 +217,7 @@ double siddon_line_integral(const VoxelGrid &grid, const IndexBox &clip, const d
     else
         sum = walk<double>(static_cast<const float *>(grid.voxels), offset, axes[0], axes[1], axes[2], alpha_in,
                            alpha_out, [](float mu) { return double(mu); });
-    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * (span.t_end - span.t_begin);
     return sum * (length / fixed_one) * grid.mu_per_value;
 }
 
