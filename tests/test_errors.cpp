@@ -81,6 +81,10 @@ TEST_CASE("drr_context_size is 0 for every invalid configuration") {
     CHECK(with([](drr_config &c) { c.trilinear_step_mm = nan_value; }) == 0);
     CHECK(with([](drr_config &c) { c.trilinear_step_mm = inf_value; }) == 0);
     CHECK(with([](drr_config &c) { c.trilinear_step_mm = -1.0; }) == 0);
+    CHECK(with([](drr_config &c) { c.trilinear_step_mm = 1e-13; }) == 0);
+    CHECK(with([](drr_config &c) { c.trilinear_step_mm = 0.5 * DRR_MIN_SPACING_MM; }) == 0);
+    CHECK(with([](drr_config &c) { c.trilinear_step_mm = 1e300; }) == 0);
+    CHECK(with([](drr_config &c) { c.trilinear_step_mm = DRR_MIN_SPACING_MM; }) > 0);
 }
 
 TEST_CASE("drr_context_init says why it refuses, and writes nothing") {
@@ -175,9 +179,29 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
     mu[100] = -0.01f;
     refuse(DRR_ERR_ARGUMENT, [&](drr_volume &v, double *) { v.voxel_type = DRR_VOXEL_F32_MU; v.voxels = mu.data(); },
            "negative mu voxel");
+    refuse(DRR_ERR_ALIGNMENT,
+           [&](drr_volume &v, double *) { v.voxels = reinterpret_cast<const char *>(scene.voxels.data()) + 1; },
+           "misaligned int16 voxels");
     CHECK(drr_set_volume(scene.mem.ctx, nullptr, origin_point()) == DRR_ERR_ARGUMENT);
     CHECK(drr_set_volume(scene.mem.ctx, &scene.vol, nullptr) == DRR_ERR_ARGUMENT);
     CHECK(scene.render_ok() == before);
+}
+
+TEST_CASE("drr_set_volume refuses a volume too long for the trilinear step: every render stays bounded") {
+    drr_config cfg = make_config(1, 1, 4, 4, DRR_FEATURE_TRILINEAR);
+    cfg.trilinear_step_mm = DRR_MIN_SPACING_MM;
+    ContextMemory mem(cfg);
+    const int16_t voxel = 0;
+    drr_volume vol = describe_volume(1, 1.0, DRR_VOXEL_I16_HU, &voxel);
+    vol.spacing_mm[0] = 5000.0;  // a 5 m diagonal holds 5e6 steps of 1 um
+    CHECK(drr_set_volume(mem.ctx, &vol, origin_point()) == DRR_ERR_ARGUMENT);
+    vol.spacing_mm[0] = 4000.0;  // 4e6 steps: within DRR_MAX_TRILINEAR_SAMPLES
+    CHECK(drr_set_volume(mem.ctx, &vol, origin_point()) == DRR_OK);
+    // Siddon alone has no such bound.
+    const drr_config siddon = make_config(1, 1, 4, 4, DRR_FEATURE_SIDDON);
+    ContextMemory exact(siddon);
+    vol.spacing_mm[0] = 5000.0;
+    CHECK(drr_set_volume(exact.ctx, &vol, origin_point()) == DRR_OK);
 }
 
 TEST_CASE("drr_set_view refuses degenerate views with their own status") {

@@ -25,7 +25,8 @@ static_assert(DRR_VOXEL_I16_HU == int(drr::VoxelType::i16_hu) && DRR_VOXEL_F32_M
               "voxel types must agree");
 static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS == drr::max_threads &&
                   DRR_MAX_VIEWS == drr::max_views && DRR_MAX_DETECTOR_PIXELS == drr::max_detector_pixels &&
-                  DRR_MAX_COORDINATE_MM == drr::max_coordinate_mm && DRR_MIN_SPACING_MM == drr::min_spacing_mm,
+                  DRR_MAX_COORDINATE_MM == drr::max_coordinate_mm && DRR_MIN_SPACING_MM == drr::min_spacing_mm &&
+                  DRR_MAX_TRILINEAR_SAMPLES == drr::max_trilinear_samples,
               "limits must agree");
 
 static_assert(DRR_DEFAULT_MU_WATER_PER_MM == drr::default_mu_water_per_mm &&

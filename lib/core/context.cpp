@@ -44,6 +44,11 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     if (status != Status::ok) return status;
     const double threshold_hu = volume.air_threshold_hu != 0.0 ? volume.air_threshold_hu : default_air_threshold_hu;
     const double mu_water = volume.mu_water_per_mm > 0.0 ? volume.mu_water_per_mm : default_mu_water_per_mm;
+    const std::size_t voxel_alignment = grid.voxel_type == VoxelType::i16_hu ? alignof(std::int16_t) : alignof(float);
+    if (reinterpret_cast<std::uintptr_t>(grid.voxels) % voxel_alignment != 0) return Status::alignment;
+    const double step = config_.trilinear_step_mm > 0.0 ? config_.trilinear_step_mm : grid.min_spacing();
+    if ((config_.features & feature_trilinear) != 0 && grid.diagonal_mm() / step > max_trilinear_samples)
+        return Status::argument;
     IndexBox tissue;
     status = scan_voxels(grid, threshold_hu, mu_water, &tissue);
     if (status != Status::ok) return status;
@@ -51,7 +56,7 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     grid_ = grid;
     tissue_ = tissue;
     for (int a = 0; a < 3; ++a) isocenter_ct_mm_[a] = isocenter_ct_mm[a];
-    trilinear_step_mm_ = config_.trilinear_step_mm > 0.0 ? config_.trilinear_step_mm : grid.min_spacing();
+    trilinear_step_mm_ = step;
     has_volume_ = true;
     return Status::ok;
 }

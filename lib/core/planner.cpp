@@ -20,7 +20,9 @@ Status check_config(const Config &config) {
     if (config.max_rows < 1 || config.max_rows > max_detector_pixels) return Status::argument;
     if (config.features == 0 || (config.features & ~known_features) != 0) return Status::argument;
     if (!std::isfinite(config.trilinear_step_mm)) return Status::not_finite;
-    if (config.trilinear_step_mm < 0.0) return Status::argument;
+    if (config.trilinear_step_mm != 0.0 &&
+        !(config.trilinear_step_mm >= min_spacing_mm && config.trilinear_step_mm <= max_coordinate_mm))
+        return Status::argument;
     return Status::ok;
 }
 

@@ -12,6 +12,7 @@ inline constexpr int max_detector_pixels = 16384;
 inline constexpr std::size_t context_alignment = 64;
 inline constexpr double max_coordinate_mm = 1.0e6;
 inline constexpr double min_spacing_mm = 1.0e-3;
+inline constexpr double max_trilinear_samples = 4194304.0;
 
 enum Feature : std::uint32_t {
     feature_siddon = 1u << 0,

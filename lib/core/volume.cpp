@@ -68,6 +68,12 @@ Status scan_mu(const VoxelGrid &grid, double keep_above_mu, IndexBox *out) {
 
 double VoxelGrid::min_spacing() const { return std::min(spacing_mm[0], std::min(spacing_mm[1], spacing_mm[2])); }
 
+double VoxelGrid::diagonal_mm() const {
+    double squared = 0.0;
+    for (int a = 0; a < 3; ++a) squared += (double(dims[a]) * spacing_mm[a]) * (double(dims[a]) * spacing_mm[a]);
+    return std::sqrt(squared);
+}
+
 Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out) {
     if (desc.voxels == nullptr) return Status::argument;
     if (desc.voxel_type != VoxelType::i16_hu && desc.voxel_type != VoxelType::f32_mu) return Status::argument;

@@ -29,6 +29,7 @@ struct VoxelGrid {
 
     IndexBox whole() const { return IndexBox{{0, 0, 0}, {dims[0] - 1, dims[1] - 1, dims[2] - 1}}; }
     double min_spacing() const;
+    double diagonal_mm() const;  // of the volume box
 };
 
 // Kernel value of an int16 HU voxel: HU + 1000, clamped at 0 (mu / (mu_water / 1000)), 0..33767.

@@ -59,6 +59,9 @@ extern "C" {
  * bounds (DRR_ERR_ARGUMENT outside them). */
 #define DRR_MAX_COORDINATE_MM 1.0e6
 #define DRR_MIN_SPACING_MM 1.0e-3
+/* A trilinear ray takes at most this many samples: drr_set_volume() refuses a volume whose
+ * diagonal holds more trilinear steps (DRR_ERR_ARGUMENT), so that every render's cost is bounded. */
+#define DRR_MAX_TRILINEAR_SAMPLES 4194304
 
 #if defined(__GNUC__) || defined(__clang__)
 #define DRR_NODISCARD __attribute__((warn_unused_result))
@@ -112,7 +115,7 @@ typedef struct drr_config {
     int32_t max_rows;          /* in: largest detector height in pixels, 1..DRR_MAX_DETECTOR_PIXELS */
     uint32_t features;         /* in: DRR_FEATURE_* bits, at least one; methods outside it are refused */
     double trilinear_step_mm;  /* in: trilinear sampling step along the ray in mm; 0 = the volume's
-                                  smallest voxel spacing; else finite and > 0 */
+                                  smallest voxel spacing; else DRR_MIN_SPACING_MM..DRR_MAX_COORDINATE_MM */
 } drr_config;
 
 /* A CT volume. The voxels are borrowed: they must stay valid and unchanged while the context
@@ -180,8 +183,10 @@ size_t drr_context_size(const drr_config *cfg);
 DRR_NODISCARD drr_status drr_context_init(void *memory, size_t bytes, const drr_config *cfg, drr_context **out);
 
 /*
- * Sets the CT: checks it (every voxel finite, mu >= 0) and finds, once, the tight box of
- * non-air voxels. The voxels stay borrowed (see drr_volume). Replaces any earlier volume.
+ * Sets the CT: checks it (every voxel finite, mu >= 0; voxels aligned for their type, else
+ * DRR_ERR_ALIGNMENT; with trilinear configured, at most DRR_MAX_TRILINEAR_SAMPLES steps along the
+ * volume's diagonal) and finds, once, the tight box of non-air voxels. The voxels stay borrowed
+ * (see drr_volume). Replaces any earlier volume.
  *   ctx:             in/out.
  *   volume:          in, read during the call; volume->voxels borrowed afterwards.
  *   isocenter_ct_mm: in, 3 finite doubles: the CT point that the plan puts at the room's isocentre.
