@@ -10,13 +10,18 @@
  *      its state in it and warms up its thread team. The memory stays the caller's: free it after
  *      the last call, there is no destroy function.
  *   3. drr_set_volume() once per CT, drr_set_view() once per imager.
- *   4. drr_render() as often as needed. From init on, no call allocates memory, takes a lock,
- *      makes a system call or throws; each call's cost follows from the configuration.
+ *   4. drr_render() as often as needed. From init on, no call allocates memory or throws, and
+ *      the library itself takes no lock and makes no system call; each call's cost follows from
+ *      the configuration.
  *
  * Threads
  *   The thread count is fixed at init. Call the library from the thread that called
  *   drr_context_init() (the OpenMP team is bound to it), and from one thread at a time per
  *   context. Every image is bitwise identical for any thread count.
+ *   With threads > 1, what the OpenMP runtime does between calls is its own: its workers go to
+ *   sleep on a futex (a system call to wake them) unless OMP_WAIT_POLICY=active keeps them
+ *   spinning, and it keeps one team per calling thread, so contexts used from one thread must all
+ *   have the same thread count (a different count makes it allocate a new team).
  *
  * Errors
  *   Every call returns a drr_status: DRR_OK (0) or a negative code. A failing call changes no
@@ -53,10 +58,12 @@ extern "C" {
 #define DRR_MAX_VIEWS 64
 /* Largest detector side, in pixels. */
 #define DRR_MAX_DETECTOR_PIXELS 16384
-/* Every coordinate (source, detector centre, detector extent, volume origin and extent,
- * isocentre, pose translation) must lie within +-DRR_MAX_COORDINATE_MM, and voxel spacings
- * within DRR_MIN_SPACING_MM..DRR_MAX_COORDINATE_MM: the exact ray walk is proven for these
- * bounds (DRR_ERR_ARGUMENT outside them). */
+/* The source, the detector centre, the volume's origin and far faces, the isocentre and the
+ * pose translation must each lie within +-DRR_MAX_COORDINATE_MM on every axis, the detector's
+ * size (cols * pitch, rows * pitch) must not exceed it, and voxel spacings must be at least
+ * DRR_MIN_SPACING_MM (DRR_ERR_ARGUMENT otherwise). Rays then stay within a few times
+ * DRR_MAX_COORDINATE_MM in the CT frame, the range for which the exact walk's fixed-point
+ * arithmetic is shown to be exact (lib/core/siddon.cpp). */
 #define DRR_MAX_COORDINATE_MM 1.0e6
 #define DRR_MIN_SPACING_MM 1.0e-3
 /* A trilinear ray takes at most this many samples: drr_set_volume() refuses a volume whose
@@ -178,7 +185,8 @@ size_t drr_context_size(const drr_config *cfg);
  *   bytes:  size of memory, at least drr_context_size(cfg) (else DRR_ERR_MEMORY).
  *   cfg:    in, copied; the caller may discard it after the call.
  *   out:    out, the context (which points into memory); written only on success.
- * The only call that may allocate (inside the OpenMP runtime, when it first starts threads).
+ * The only call that may allocate (inside the OpenMP runtime, when it first starts threads; see
+ * "Threads" above for the runtime's own rules).
  */
 DRR_NODISCARD drr_status drr_context_init(void *memory, size_t bytes, const drr_config *cfg, drr_context **out);
 
