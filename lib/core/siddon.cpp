@@ -2,7 +2,8 @@
 //
 // Alpha, the position along the part of the ray inside the grid (0 where the ray enters the
 // grid's box or at the source, 1 where it leaves or at the target), is held in fixed point,
-// alpha * 2^44 in an int64: at least 2^28 steps per voxel for any grid within the limits. The crossings of one axis' planes then form an exact lattice
+// alpha * 2^44 in an int64: 2^44 / (planes the ray crosses in the grid) steps per voxel, over
+// 2^33 for a 512^3 grid. The crossings of one axis' planes then form an exact lattice
 // first + j * step, and Jacobs' increment (alpha += step) yields the same integers wherever a
 // walk starts. Everything the walk decides is exact integer arithmetic: the number of crossings
 // is known before the loop starts, an axis that has crossed its last plane is never picked
@@ -86,6 +87,8 @@ struct Axis {
 // It depends on the ray and the grid alone, never on the clip box.
 struct GridSpan {
     double t_begin, t_end;
+    double per_t;      // 1 / (t_end - t_begin)
+    double per_mm[3];  // 1 / d, per axis (0 where d is 0)
 };
 
 bool grid_span(const VoxelGrid &grid, const double p0[3], const double d[3], GridSpan *span) {
@@ -93,16 +96,23 @@ bool grid_span(const VoxelGrid &grid, const double p0[3], const double d[3], Gri
     for (int a = 0; a < 3; ++a) {
         const double low = grid.origin_mm[a] - 0.5 * grid.spacing_mm[a];
         const double high = low + double(grid.dims[a]) * grid.spacing_mm[a];
+        span->per_mm[a] = 0.0;
         if (d[a] == 0.0) {
             if (!(p0[a] >= low && p0[a] < high)) return false;
             continue;
         }
-        const double t_low = (low - p0[a]) / d[a], t_high = (high - p0[a]) / d[a];
-        t_begin = std::fmax(t_begin, std::fmin(t_low, t_high));
-        t_end = std::fmin(t_end, std::fmax(t_low, t_high));
+        const double per_mm = 1.0 / d[a];
+        span->per_mm[a] = per_mm;
+        const double t_low = (low - p0[a]) * per_mm, t_high = (high - p0[a]) * per_mm;
+        const double t_near = d[a] > 0.0 ? t_low : t_high, t_far = d[a] > 0.0 ? t_high : t_low;
+        t_begin = t_near > t_begin ? t_near : t_begin;
+        t_end = t_far < t_end ? t_far : t_end;
     }
-    *span = {t_begin, t_end};
-    return t_begin < t_end;
+    span->t_begin = t_begin;
+    span->t_end = t_end;
+    if (!(t_begin < t_end)) return false;
+    span->per_t = 1.0 / (t_end - t_begin);
+    return true;
 }
 
 // Sets up one axis for a ray from p0 along d. Returns false when the ray runs parallel to the
@@ -114,7 +124,7 @@ bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, d
     const double spacing = grid.spacing_mm[a];
     const double plane0 = grid.origin_mm[a] - 0.5 * spacing;
     if (d == 0.0) {
-        const double c = (p0 - plane0) / spacing;  // position in planes
+        const double c = (p0 - plane0) * grid.per_mm[a];  // position in planes
         if (!(c >= double(clip.lo[a]) && c < double(clip.hi[a] + 1))) return false;
         axis->parallel = true;
         axis->index = int(c);
@@ -122,13 +132,14 @@ bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, d
         *exit = fixed_end;
         return true;
     }
-    const double per_t = 1.0 / (span.t_end - span.t_begin);  // alpha per unit of t
-    const double c = (p0 + span.t_begin * d - plane0) / spacing;  // where the span starts, in planes
+    const double per_t = span.per_t;  // alpha per unit of t
+    const double c = (p0 + span.t_begin * d - plane0) * grid.per_mm[a];  // where the span starts, in planes
     Lattice &l = axis->lattice;
     l.sign = d > 0.0 ? 1 : -1;
     l.plane = d > 0.0 ? floor_to_int(c) + 1 : -floor_to_int(-c) - 1;
-    l.first = to_fixed(((plane0 + double(l.plane) * spacing - p0) / d - span.t_begin) * per_t);
-    l.step = to_fixed(spacing / std::abs(d) * per_t);
+    const double per_d = span.per_mm[a];
+    l.first = to_fixed(((plane0 + double(l.plane) * spacing - p0) * per_d - span.t_begin) * per_t);
+    l.step = to_fixed(spacing * std::abs(per_d) * per_t);
     if (l.step < 1) l.step = 1;
     const std::int64_t entry_plane = d > 0.0 ? clip.lo[a] : clip.hi[a] + 1;
     const std::int64_t exit_plane = d > 0.0 ? clip.hi[a] + 1 : clip.lo[a];

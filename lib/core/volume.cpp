@@ -95,6 +95,7 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out) {
         grid.dims[a] = desc.dims[a];
         grid.spacing_mm[a] = desc.spacing_mm[a];
         grid.origin_mm[a] = desc.origin_mm[a];
+        grid.per_mm[a] = 1.0 / desc.spacing_mm[a];
     }
     grid.voxel_type = desc.voxel_type;
     grid.voxels = desc.voxels;

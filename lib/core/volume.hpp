@@ -22,6 +22,7 @@ struct VoxelGrid {
     int dims[3] = {0, 0, 0};
     double spacing_mm[3] = {0, 0, 0};
     double origin_mm[3] = {0, 0, 0};  // centre of voxel (0, 0, 0)
+    double per_mm[3] = {0, 0, 0};     // 1 / spacing
     VoxelType voxel_type = VoxelType::i16_hu;
     const void *voxels = nullptr;
     double mu_per_value = 0.0;
