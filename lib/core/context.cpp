@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <new>
+#include <type_traits>
 
 #include "geometry.hpp"
 #include "render.hpp"
@@ -21,6 +23,12 @@ Status Context::init(void *memory, std::size_t bytes, const Config &config, Cont
 
     warm_up_threads(config.threads);
     auto *context = ::new (memory) Context;
+    // Every byte of the context gets a value (padding, unused view slots), so that a copy or a
+    // comparison of the memory is fully defined; then the members that are not zero at rest.
+    static_assert(std::is_trivially_copyable<Context>::value, "the context is copied bytewise");
+    std::memset(memory, 0, layout.total);
+    context->tissue_ = IndexBox{};
+    context->trilinear_step_mm_ = 1.0;
     context->config_ = config;
     context->layout_ = layout;
     context->magic_ = magic_value;
