@@ -15,6 +15,7 @@
 #include "bench/machine.hpp"
 #include "bench/plastimatch_peer.hpp"
 #include "common/ct_input.hpp"
+#include "common/median.hpp"
 #include "common/parse.hpp"
 #include "common/session.hpp"
 
@@ -41,12 +42,6 @@ struct Options {
     bool plastimatch = false;
     std::string work_dir;
 };
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 std::vector<double> view_angles(const Options &o) {
     if (!o.angles.empty()) return parse_number_list(o.angles, "--angles");

@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/ct_input.hpp"
+#include "common/median.hpp"
 #include "common/parse.hpp"
 #include "common/session.hpp"
 #include "io/preview.hpp"
@@ -36,12 +37,6 @@ struct Options {
     std::string preview;
     int repeat = 1;
 };
-
-double median(std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 int run(const Options &o) {
     using namespace drr::tools;

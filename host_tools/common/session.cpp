@@ -14,9 +14,10 @@ void Session::FreeAligned::operator()(void *p) const { std::free(p); }
 Session::Session(const drr_config &config) : config_(config) {
     bytes_ = drr_context_size(&config_);
     if (bytes_ == 0) {
+        // An invalid configuration: init without memory checks it first and says why.
         drr_context *unused = nullptr;
-        check(drr_context_init(nullptr, 0, &config_, &unused), "drr_context_size");
-        throw DrrError("drr_context_size", DRR_ERR_ARGUMENT);
+        const drr_status why = drr_context_init(nullptr, 0, &config_, &unused);
+        throw DrrError("drr_context_size", why != DRR_OK ? why : DRR_ERR_ARGUMENT);
     }
     const std::size_t rounded = (bytes_ + DRR_CONTEXT_ALIGNMENT - 1) / DRR_CONTEXT_ALIGNMENT * DRR_CONTEXT_ALIGNMENT;
     memory_.reset(std::aligned_alloc(DRR_CONTEXT_ALIGNMENT, rounded));
