@@ -6,6 +6,7 @@ add_library(drr_core STATIC
   core/planner.cpp
   core/render.cpp
   core/siddon.cpp
+  core/siddon_packet.cpp
   core/threads.cpp
   core/trilinear.cpp
   core/trilinear_avx2.cpp

@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "raycast.hpp"
+#include "siddon_walk.hpp"
 
 namespace drr {
 namespace {
@@ -49,6 +50,7 @@ struct Lattice {
     Fixed step = 1;
     std::int64_t plane = 0;
     int sign = 1;  // +1: planes plane, plane + 1, ...; -1: plane, plane - 1, ...
+    double per_step = 1.0;  // 1 / step, for estimates
 
     // Exact for |j| <= 2^16 (every plane of a grid within the limits) and for values within
     // +-2^62; beyond, values are saturated. Only values in [0, 2^44] decide anything, and both the
@@ -64,13 +66,13 @@ struct Lattice {
     std::int64_t index_of(std::int64_t plane_index) const { return (plane_index - plane) * sign; }
 
     // Smallest j with at(j) > limit (or >= limit when `or_equal`). Within the library's coordinate
-    // limits the double estimate is off by far less than one plane, so one exact correction
-    // settles it.
+    // limits the double estimate is off by far less than one plane, so the answer is the estimate,
+    // one less or one more; at() grows with j, so counting the two candidates below it that fall
+    // short settles which, without a branch that depends on the ray.
     std::int64_t first_after(Fixed limit, bool or_equal) const {
-        const std::int64_t j = floor_to_int((double(limit) - double(first)) / double(step)) + (or_equal ? 0 : 1);
-        const auto beyond = [&](std::int64_t k) { return or_equal ? at(k) >= limit : at(k) > limit; };
-        if (beyond(j - 1)) return j - 1;
-        return beyond(j) ? j : j + 1;
+        const std::int64_t j = floor_to_int((double(limit) - double(first)) * per_step) + (or_equal ? 0 : 1);
+        const auto short_of = [&](std::int64_t k) { return std::int64_t(or_equal ? at(k) < limit : at(k) <= limit); };
+        return j - 1 + short_of(j - 1) + short_of(j);
     }
 };
 
@@ -141,6 +143,7 @@ bool setup_axis(const VoxelGrid &grid, const IndexBox &clip, int a, double p0, d
     l.first = to_fixed(((plane0 + double(l.plane) * spacing - p0) * per_d - span.t_begin) * per_t);
     l.step = to_fixed(spacing * std::abs(per_d) * per_t);
     if (l.step < 1) l.step = 1;
+    l.per_step = 1.0 / double(l.step);
     const std::int64_t entry_plane = d > 0.0 ? clip.lo[a] : clip.hi[a] + 1;
     const std::int64_t exit_plane = d > 0.0 ? clip.hi[a] + 1 : clip.lo[a];
     *entry = l.at(l.index_of(entry_plane));
@@ -171,65 +174,85 @@ void start_axis(const VoxelGrid &grid, const IndexBox &clip, int a, Fixed alpha_
 
 // Sum of segment length (fixed point) x value; Sum is std::int64_t for int16 values, double for float.
 template <typename Sum, typename Voxel, typename Value>
-Sum walk(const Voxel *voxels, std::ptrdiff_t offset, const Axis &x, const Axis &y, const Axis &z, Fixed alpha,
-         Fixed alpha_out, Value value) {
-    Fixed ax = x.next, ay = y.next, az = z.next;
-    const Fixed dx = x.lattice.step, dy = y.lattice.step, dz = z.lattice.step;
+Sum walk(const Voxel *voxels, const SiddonWalk &w, Value value) {
+    std::ptrdiff_t offset = w.offset;
+    Fixed ax = w.next[0], ay = w.next[1], az = w.next[2];
+    const Fixed dx = w.step[0], dy = w.step[1], dz = w.step[2];
+    Fixed alpha = w.alpha_in;
     Sum sum = 0;
     // One plane crossing per iteration, their number known before the loop starts.
-    for (std::int64_t crossings = x.steps + y.steps + z.steps; crossings > 0; --crossings) {
+    for (std::int64_t crossings = w.crossings; crossings > 0; --crossings) {
         const Sum here = value(voxels[offset]);
         Fixed next;
         if (ax <= ay && ax <= az) {
             next = ax;
             ax += dx;
-            offset += x.stride;
+            offset += w.stride[0];
         } else if (ay <= az) {
             next = ay;
             ay += dy;
-            offset += y.stride;
+            offset += w.stride[1];
         } else {
             next = az;
             az += dz;
-            offset += z.stride;
+            offset += w.stride[2];
         }
         sum += Sum(next - alpha) * here;
         alpha = next;
     }
-    return sum + Sum(alpha_out - alpha) * value(voxels[offset]);
+    return sum + Sum(w.alpha_out - alpha) * value(voxels[offset]);
 }
 
 }  // namespace
 
-double siddon_line_integral(const VoxelGrid &grid, const IndexBox &clip, const double source[3],
-                            const double target[3]) {
-    if (clip.empty()) return 0.0;
+bool plan_siddon_walk(const VoxelGrid &grid, const IndexBox &clip, const double source[3], const double target[3],
+                      SiddonWalk *walk) {
+    if (clip.empty()) return false;
     const double d[3] = {target[0] - source[0], target[1] - source[1], target[2] - source[2]};
     GridSpan span;
-    if (!grid_span(grid, source, d, &span)) return 0.0;
+    if (!grid_span(grid, source, d, &span)) return false;
     Axis axes[3];
     Fixed alpha_in = 0;
     Fixed alpha_out = fixed_end;
     for (int a = 0; a < 3; ++a) {
         Fixed entry, exit;
-        if (!setup_axis(grid, clip, a, source[a], d[a], span, &axes[a], &entry, &exit)) return 0.0;
+        if (!setup_axis(grid, clip, a, source[a], d[a], span, &axes[a], &entry, &exit)) return false;
         alpha_in = entry > alpha_in ? entry : alpha_in;
         alpha_out = exit < alpha_out ? exit : alpha_out;
     }
-    if (alpha_in >= alpha_out) return 0.0;
+    if (alpha_in >= alpha_out) return false;
     for (int a = 0; a < 3; ++a) start_axis(grid, clip, a, alpha_in, alpha_out, &axes[a]);
 
-    const std::ptrdiff_t offset =
-        axes[0].index * grid.stride[0] + axes[1].index * grid.stride[1] + axes[2].index * grid.stride[2];
+    walk->offset = 0;
+    walk->crossings = 0;
+    for (int a = 0; a < 3; ++a) {
+        walk->next[a] = axes[a].next;
+        walk->step[a] = axes[a].lattice.step;
+        walk->stride[a] = axes[a].stride;
+        walk->offset += axes[a].index * grid.stride[a];
+        walk->crossings += axes[a].steps;
+    }
+    walk->alpha_in = alpha_in;
+    walk->alpha_out = alpha_out;
+    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * (span.t_end - span.t_begin);
+    walk->length_per_unit = length / fixed_one;
+    return true;
+}
+
+double siddon_integral_from_sum(const VoxelGrid &grid, const SiddonWalk &walk, double sum) {
+    return sum * walk.length_per_unit * grid.mu_per_value;
+}
+
+double siddon_line_integral(const VoxelGrid &grid, const IndexBox &clip, const double source[3],
+                            const double target[3]) {
+    SiddonWalk w;
+    if (!plan_siddon_walk(grid, clip, source, target, &w)) return 0.0;
     double sum;
     if (grid.voxel_type == VoxelType::i16_hu)
-        sum = double(walk<std::int64_t>(static_cast<const std::int16_t *>(grid.voxels), offset, axes[0], axes[1],
-                                        axes[2], alpha_in, alpha_out, hu_shifted));
+        sum = double(walk<std::int64_t>(static_cast<const std::int16_t *>(grid.voxels), w, hu_shifted));
     else
-        sum = walk<double>(static_cast<const float *>(grid.voxels), offset, axes[0], axes[1], axes[2], alpha_in,
-                           alpha_out, [](float mu) { return double(mu); });
-    const double length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) * (span.t_end - span.t_begin);
-    return sum * (length / fixed_one) * grid.mu_per_value;
+        sum = walk<double>(static_cast<const float *>(grid.voxels), w, [](float mu) { return double(mu); });
+    return siddon_integral_from_sum(grid, w, sum);
 }
 
 }  // namespace drr
