@@ -8,7 +8,9 @@
 #include <cstring>
 #include <random>
 
+#include "core/geometry.hpp"
 #include "core/raycast.hpp"
+#include "core/render.hpp"
 #include "core/siddon_packet.hpp"
 #include "core/siddon_walk.hpp"
 #include "test_support.hpp"
@@ -174,4 +176,40 @@ TEST_CASE("Siddon packets read no byte outside the voxel buffer, at either end")
     }
     CHECK(rays > 1000);
     munmap(mapping, bytes + 2 * page);
+}
+
+TEST_CASE("Siddon packets: a rendered image is the scalar walk's, pixel by pixel, at any thread count") {
+    const std::array<int, 3> dims{37, 30, 26};
+    std::vector<std::int16_t> voxels(static_cast<std::size_t>(dims[0]) * dims[1] * dims[2], -1000);
+    for (int k = 3; k < 23; ++k)
+        for (int j = 2; j < 27; ++j)
+            for (int i = 4; i < 33; ++i)
+                voxels[(std::size_t(k) * dims[1] + j) * dims[0] + i] = std::int16_t(-950 + (i * 37 + j * 11 + k * 5) % 2400);
+    const VoxelGrid g = grid_of(describe(dims, {1.3, 1.1, 1.6}, {-24, -16, -20}, VoxelType::i16_hu, voxels.data()));
+    IndexBox tissue;
+    REQUIRE(scan_voxels(g, -900.0, 0.02, &tissue) == Status::ok);
+    CHECK(siddon_packet_read(g, tissue) == (cpu_runs_packets() ? SiddonPacketRead::word_at : SiddonPacketRead::none));
+    for (double gantry : {0.0, 45.0, 90.0, 200.0}) {
+        ViewDesc view;
+        REQUIRE(view_from_gantry(400.0, 600.0, gantry, 45, 31, 1.7, &view) == Status::ok);
+        RenderJob job;
+        job.grid = &g;
+        job.clip = tissue;
+        job.method = Method::siddon;
+        job.fan = ray_fan_in_ct(view, Pose{2.0, -3.0, 5.0, 1.0, -2.0, 0.5}, Vec3(0, 0, 0));
+        std::vector<float> one(45 * 31), three(45 * 31);
+        render_image(job, 1, one.data());
+        render_image(job, 3, three.data());
+        CHECK(std::memcmp(one.data(), three.data(), one.size() * sizeof(float)) == 0);
+        const double source[3] = {job.fan.source.x(), job.fan.source.y(), job.fan.source.z()};
+        int nonzero = 0;
+        for (int b = 0; b < 31; ++b)
+            for (int a = 0; a < 45; ++a) {
+                const Vec3 p = job.fan.pixel(a, b);
+                const double target[3] = {p.x(), p.y(), p.z()};
+                REQUIRE(one[std::size_t(b) * 45 + a] == float(siddon_line_integral(g, tissue, source, target)));
+                nonzero += one[std::size_t(b) * 45 + a] > 0.0f;
+            }
+        CHECK(nonzero > 300);
+    }
 }
