@@ -3,10 +3,12 @@
 add_library(drr_core STATIC
   core/context.cpp
   core/geometry.cpp
+  core/lightfield.cpp
   core/planner.cpp
   core/render.cpp
   core/siddon.cpp
   core/siddon_packet.cpp
+  core/slab_geometry.cpp
   core/threads.cpp
   core/trilinear.cpp
   core/trilinear_avx2.cpp

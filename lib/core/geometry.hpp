@@ -27,10 +27,10 @@ Status view_from_gantry(double sad_mm, double sid_mm, double gantry_deg, int col
 // Every ray of a view, in the CT frame: ray (a, b) runs from `source` to
 // `first_pixel + a * col_step + b * row_step`.
 struct RayFan {
-    Vec3 source;
-    Vec3 first_pixel;
-    Vec3 col_step;
-    Vec3 row_step;
+    Vec3 source = Vec3::Zero();
+    Vec3 first_pixel = Vec3::Zero();
+    Vec3 col_step = Vec3::Zero();
+    Vec3 row_step = Vec3::Zero();
     int cols = 0;
     int rows = 0;
 

@@ -79,7 +79,9 @@ void render_tile(const ImagePlan &plan, int tile, int tiles_across, float *image
     const int b1 = std::min(b0 + tile_side, fan.rows);
     for (int b = b0; b < b1; ++b) {
         float *row = image + std::size_t(b) * std::size_t(fan.cols);
-        if (plan.job->method == Method::trilinear)
+        if (plan.job->method == Method::lightfield)
+            lightfield_row(*plan.job->slab, plan.job->lightfield, b, a0, a1, row);
+        else if (plan.job->method == Method::trilinear)
             trilinear_row(plan, b, a0, a1, row);
         else if (plan.siddon_read != SiddonPacketRead::none)
             siddon_packet_row(plan, b, a0, a1, row);
@@ -98,7 +100,7 @@ void render_image(const RenderJob &job, int threads, float *image) {
                    SiddonPacketRead::none};
     if (job.method == Method::trilinear)
         plan.trilinear = prepare_trilinear_fan(*job.grid, job.clip, job.trilinear_step_mm, plan.source);
-    else
+    else if (job.method == Method::siddon)
         plan.siddon_read = siddon_packet_read(*job.grid, job.clip);
     if (threads <= 1) {
         for (int tile = 0; tile < tiles; ++tile) render_tile(plan, tile, tiles_across, image);

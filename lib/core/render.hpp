@@ -1,6 +1,7 @@
 #pragma once
 // One DRR: a ray per pixel, spread over the thread team in a fixed partition of the image.
 #include "geometry.hpp"
+#include "lightfield.hpp"
 #include "raycast.hpp"
 
 namespace drr {
@@ -10,6 +11,8 @@ struct RenderJob {
     IndexBox clip;
     Method method = Method::siddon;
     double trilinear_step_mm = 1.0;
+    const Slab *slab = nullptr;  // Method::lightfield: the slab and this image in it, planned
+    LightfieldImage lightfield;  // by plan_lightfield_image() (which checks coverage)
     RayFan fan;
 };
 

@@ -20,7 +20,7 @@ enum Feature : std::uint32_t {
 };
 inline constexpr std::uint32_t known_features = feature_siddon | feature_trilinear;
 
-enum class Method : std::int32_t { siddon = 1, trilinear = 2 };
+enum class Method : std::int32_t { siddon = 1, trilinear = 2, lightfield = 3 };
 
 enum class VoxelType : std::int32_t { i16_hu = 1, f32_mu = 2 };
 
