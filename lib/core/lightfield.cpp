@@ -15,9 +15,9 @@ Affine2 affine_of(const Vec3 &axis, const RayFan &fan) {
 // weight within 2^-24 of 0 becomes 0, as float rounding makes one within 2^-25 of 1 a 1: a ray
 // through a sample then reads that sample alone, exactly.
 inline int cell_of(double g, int count, float *weight) {
-    // floor() without a library call (x86-64 before SSE4.1 has no rounding instruction); the
-    // clamp to the first cell comes before the conversion, so it never overflows.
-    const double clamped = g < 0.0 ? 0.0 : g > double(count - 2) ? double(count - 2) : g;
+    // floor() without a library call (x86-64 before SSE4.1 has no rounding instruction): the
+    // clamps come first (a NaN goes to cell 0), so the conversion truncates a value in range.
+    const double clamped = !(g >= 0.0) ? 0.0 : g > double(count - 2) ? double(count - 2) : g;
     const double cell = double(int(clamped));
     double w = g - cell;
     w = w < 0x1p-24 ? 0.0 : w > 1.0 ? 1.0 : w;
