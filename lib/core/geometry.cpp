@@ -16,8 +16,6 @@ bool all_finite(const double *values, int count) {
     return true;
 }
 
-Vec3 vec(const double v[3]) { return Vec3(v[0], v[1], v[2]); }
-
 bool within_limits(const double *values, int count) {
     for (int i = 0; i < count; ++i)
         if (std::abs(values[i]) > max_coordinate_mm) return false;

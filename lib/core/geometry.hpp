@@ -10,6 +10,13 @@ namespace drr {
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
+inline Vec3 vec(const double v[3]) { return Vec3(v[0], v[1], v[2]); }
+
+// Corner `index` (0..7: bit a picks high on axis a) of the box [low, high].
+inline Vec3 box_corner(const Vec3 &low, const Vec3 &high, int index) {
+    return Vec3((index & 1) ? high.x() : low.x(), (index & 2) ? high.y() : low.y(), (index & 4) ? high.z() : low.z());
+}
+
 // R = Rz(rz) * Ry(ry) * Rx(rx), angles in degrees.
 Mat3 rotation_from_pose(const Pose &pose);
 

@@ -10,8 +10,6 @@ namespace {
 
 constexpr int angle_samples = 9;  // per rotation axis, both ends included
 
-Vec3 vec(const double v[3]) { return Vec3(v[0], v[1], v[2]); }
-
 struct Bounds {
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     void add(double x) {
@@ -36,9 +34,7 @@ bool axis_covering(const Bounds &b, double reference, double step, SlabAxis *out
 bool volume_between(const RayFan &fan, const Vec3 &normal_ct, double source_to_detector, const Vec3 &low,
                     const Vec3 &high) {
     for (int corner = 0; corner < 8; ++corner) {
-        const Vec3 p((corner & 1) ? high.x() : low.x(), (corner & 2) ? high.y() : low.y(),
-                     (corner & 4) ? high.z() : low.z());
-        const double depth = normal_ct.dot(p - fan.source);
+        const double depth = normal_ct.dot(box_corner(low, high, corner) - fan.source);
         if (!(depth > 0.0 && depth < source_to_detector)) return false;
     }
     return true;
@@ -69,9 +65,7 @@ void slab_sample_line(const SlabGeometry &g, int iu, int iv, int is, int it, Vec
 double slab_far_depth(const SlabGeometry &g, const Vec3 &grid_low, const Vec3 &grid_high) {
     double deepest = 0.0;
     for (int corner = 0; corner < 8; ++corner) {
-        const Vec3 p((corner & 1) ? grid_high.x() : grid_low.x(), (corner & 2) ? grid_high.y() : grid_low.y(),
-                     (corner & 4) ? grid_high.z() : grid_low.z());
-        deepest = std::max(deepest, g.normal.dot(p - g.focal_origin));
+        deepest = std::max(deepest, g.normal.dot(box_corner(grid_low, grid_high, corner) - g.focal_origin));
     }
     return deepest + 1.0;
 }
