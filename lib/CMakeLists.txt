@@ -1,7 +1,9 @@
 # The core: no I/O, no allocation after init, no exceptions (built without them, so none can
 # leave it). Depends on Eigen and OpenMP alone.
 add_library(drr_core STATIC
+  core/checksum.cpp
   core/context.cpp
+  core/context_slab.cpp
   core/geometry.cpp
   core/lightfield.cpp
   core/planner.cpp
@@ -9,6 +11,7 @@ add_library(drr_core STATIC
   core/siddon.cpp
   core/siddon_packet.cpp
   core/slab_geometry.cpp
+  core/slab_header.cpp
   core/threads.cpp
   core/trilinear.cpp
   core/trilinear_avx2.cpp

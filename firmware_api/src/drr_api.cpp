@@ -1,6 +1,7 @@
 // The C API: translates drr.h's structs to the core's types and statuses, nothing more.
 #include "drr/drr.h"
 
+#include "core/checksum.hpp"
 #include "core/context.hpp"
 #include "core/geometry.hpp"
 #include "core/types.hpp"
@@ -15,12 +16,21 @@ static_assert(DRR_OK == int(Status::ok) && DRR_ERR_ARGUMENT == int(Status::argum
                   DRR_ERR_FORMAT == int(Status::format) && DRR_ERR_MISMATCH == int(Status::mismatch) &&
                   DRR_ERR_UNSUPPORTED == int(Status::unsupported) &&
                   DRR_ERR_NOT_FINITE == int(Status::not_finite) && DRR_ERR_GEOMETRY == int(Status::geometry) &&
-                  DRR_ERR_CAPACITY == int(Status::capacity) && DRR_ERR_INTERNAL == int(Status::internal),
+                  DRR_ERR_CAPACITY == int(Status::capacity) && DRR_ERR_INTERNAL == int(Status::internal) &&
+                  DRR_ERR_VERSION == int(Status::version) && DRR_ERR_CHECKSUM == int(Status::checksum) &&
+                  DRR_ERR_TRUNCATED == int(Status::truncated),
               "C status codes and core statuses must agree");
-static_assert(DRR_FEATURE_SIDDON == drr::feature_siddon && DRR_FEATURE_TRILINEAR == drr::feature_trilinear,
+static_assert(DRR_FEATURE_SIDDON == drr::feature_siddon && DRR_FEATURE_TRILINEAR == drr::feature_trilinear &&
+                  DRR_FEATURE_LIGHTFIELD == drr::feature_lightfield,
               "feature bits must agree");
-static_assert(DRR_METHOD_SIDDON == int(drr::Method::siddon) && DRR_METHOD_TRILINEAR == int(drr::Method::trilinear),
+static_assert(DRR_METHOD_SIDDON == int(drr::Method::siddon) && DRR_METHOD_TRILINEAR == int(drr::Method::trilinear) &&
+                  DRR_METHOD_LIGHTFIELD == int(drr::Method::lightfield),
               "methods must agree");
+static_assert(DRR_SLAB_F32 == int(drr::SlabValueType::f32) && DRR_SLAB_F16 == int(drr::SlabValueType::f16) &&
+                  DRR_SLAB_U16 == int(drr::SlabValueType::u16) && DRR_SLAB_FORMAT_VERSION == drr::slab_format_version &&
+                  DRR_SLAB_HEADER_BYTES == drr::slab_header_bytes && DRR_SLAB_ALIGNMENT == drr::slab_alignment &&
+                  DRR_MAX_SLAB_AXIS_SAMPLES == drr::max_slab_axis_samples,
+              "slab constants must agree");
 static_assert(DRR_VOXEL_I16_HU == int(drr::VoxelType::i16_hu) && DRR_VOXEL_F32_MU == int(drr::VoxelType::f32_mu),
               "voxel types must agree");
 static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS == drr::max_threads &&
@@ -44,6 +54,7 @@ bool to_core(const drr_config *cfg, drr::Config *out) {
     out->max_rows = cfg->max_rows;
     out->features = cfg->features;
     out->trilinear_step_mm = cfg->trilinear_step_mm;
+    out->slab_buffer_bytes = cfg->slab_buffer_bytes;
     return true;
 }
 
@@ -79,6 +90,76 @@ To copy_view(const From &v) {
 }
 
 drr::Context *core(drr_context *ctx) { return reinterpret_cast<drr::Context *>(ctx); }
+const drr::Context *core(const drr_context *ctx) { return reinterpret_cast<const drr::Context *>(ctx); }
+
+void copy3(const double *from, double *to) {
+    for (int a = 0; a < 3; ++a) to[a] = from[a];
+}
+void copy3(const drr::Vec3 &from, double *to) {
+    for (int a = 0; a < 3; ++a) to[a] = from[a];
+}
+
+drr_slab_axis to_c(const drr::SlabAxis &a) { return drr_slab_axis{a.first, a.step, a.count}; }
+drr::SlabAxis to_core(const drr_slab_axis &a) { return drr::SlabAxis{a.first_mm, a.step_mm, a.count}; }
+
+drr_slab_info to_c(const drr::SlabHeader &h) {
+    drr_slab_info out{};
+    out.version = h.version;
+    out.value_type = int32_t(h.type);
+    out.scale = h.scale;
+    for (int k = 0; k < 6; ++k) {
+        out.search.lo[k] = h.search.lo[k];
+        out.search.hi[k] = h.search.hi[k];
+    }
+    out.focal_mm = h.sampling.focal_mm;
+    out.image_mm = h.sampling.image_mm;
+    out.view = copy_view<drr_view>(h.view);
+    copy3(h.isocenter_ct, out.isocenter_ct_mm);
+    out.ct_fingerprint = h.ct_fingerprint;
+    copy3(h.geometry.normal, out.normal);
+    copy3(h.geometry.axis_u, out.axis_u);
+    copy3(h.geometry.axis_v, out.axis_v);
+    copy3(h.geometry.focal_origin, out.focal_origin_mm);
+    copy3(h.geometry.image_origin, out.image_origin_mm);
+    out.u = to_c(h.geometry.u);
+    out.v = to_c(h.geometry.v);
+    out.s = to_c(h.geometry.s);
+    out.t = to_c(h.geometry.t);
+    out.payload_bytes = h.payload_bytes;
+    out.payload_checksum = h.payload_checksum;
+    out.shard_index = h.shard_index;
+    out.shard_count = h.shard_count;
+    return out;
+}
+
+drr::SlabHeader to_core(const drr_slab_info &c) {
+    drr::SlabHeader h;
+    h.version = c.version;
+    h.type = drr::SlabValueType(c.value_type);
+    h.scale = c.scale;
+    for (int k = 0; k < 6; ++k) {
+        h.search.lo[k] = c.search.lo[k];
+        h.search.hi[k] = c.search.hi[k];
+    }
+    h.sampling = drr::SlabSampling{c.focal_mm, c.image_mm};
+    h.view = copy_view<drr::ViewDesc>(c.view);
+    copy3(c.isocenter_ct_mm, h.isocenter_ct);
+    h.ct_fingerprint = c.ct_fingerprint;
+    h.geometry.normal = drr::vec(c.normal);
+    h.geometry.axis_u = drr::vec(c.axis_u);
+    h.geometry.axis_v = drr::vec(c.axis_v);
+    h.geometry.focal_origin = drr::vec(c.focal_origin_mm);
+    h.geometry.image_origin = drr::vec(c.image_origin_mm);
+    h.geometry.u = to_core(c.u);
+    h.geometry.v = to_core(c.v);
+    h.geometry.s = to_core(c.s);
+    h.geometry.t = to_core(c.t);
+    h.payload_bytes = c.payload_bytes;
+    h.payload_checksum = c.payload_checksum;
+    h.shard_index = c.shard_index;
+    h.shard_count = c.shard_count;
+    return h;
+}
 
 }  // namespace
 
@@ -99,6 +180,9 @@ const char *drr_status_string(drr_status status) {
     case DRR_ERR_GEOMETRY: return "DRR_ERR_GEOMETRY: degenerate geometry (detector axes, source on detector plane)";
     case DRR_ERR_CAPACITY: return "DRR_ERR_CAPACITY: more than the configuration planned for";
     case DRR_ERR_INTERNAL: return "DRR_ERR_INTERNAL: internal error";
+    case DRR_ERR_VERSION: return "DRR_ERR_VERSION: slab format version not supported";
+    case DRR_ERR_CHECKSUM: return "DRR_ERR_CHECKSUM: slab bytes do not match their checksum (corrupt)";
+    case DRR_ERR_TRUNCATED: return "DRR_ERR_TRUNCATED: slab shorter than its header says";
     default: return "unknown drr_status";
     }
 }
@@ -149,6 +233,79 @@ drr_status drr_render(drr_context *ctx, int32_t view, int32_t method, const drr_
     if (pose == nullptr || image == nullptr) return DRR_ERR_ARGUMENT;
     const drr::Pose p{pose->rx_deg, pose->ry_deg, pose->rz_deg, pose->tx_mm, pose->ty_mm, pose->tz_mm};
     return to_c(core(ctx)->render(view, drr::Method(method), p, image, image_len));
+}
+
+drr_status drr_slab_checksum(const void *data, size_t bytes, uint64_t *out) {
+    if (out == nullptr || (data == nullptr && bytes != 0)) return DRR_ERR_ARGUMENT;
+    *out = drr::checksum64(data, bytes);
+    return DRR_OK;
+}
+
+drr_status drr_ct_fingerprint(const drr_context *ctx, uint64_t *out) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    return to_c(core(ctx)->ct_fingerprint(out));
+}
+
+drr_status drr_slab_plan(const drr_context *ctx, int32_t view, const drr_search_space *search, double focal_mm,
+                         double image_mm, int32_t value_type, drr_slab_info *out) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    if (search == nullptr || out == nullptr) return DRR_ERR_ARGUMENT;
+    drr::SearchSpace space;
+    for (int k = 0; k < 6; ++k) {
+        space.lo[k] = search->lo[k];
+        space.hi[k] = search->hi[k];
+    }
+    drr::SlabHeader header;
+    const Status status = core(ctx)->plan_slab(view, space, drr::SlabSampling{focal_mm, image_mm},
+                                               drr::SlabValueType(value_type), &header);
+    if (status == Status::ok) *out = to_c(header);
+    return to_c(status);
+}
+
+drr_status drr_slab_render_slice(drr_context *ctx, const drr_slab_info *info, int32_t iu, int32_t iv, float *slice,
+                                 size_t slice_len) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    if (info == nullptr || slice == nullptr) return DRR_ERR_ARGUMENT;
+    return to_c(core(ctx)->render_slab_slice(to_core(*info), iu, iv, slice, slice_len));
+}
+
+drr_status drr_slab_write_header(const drr_slab_info *info, void *out, size_t bytes) {
+    if (info == nullptr || out == nullptr) return DRR_ERR_ARGUMENT;
+    if (bytes < drr::slab_header_bytes) return DRR_ERR_MEMORY;
+    return to_c(drr::write_slab_header(to_core(*info), static_cast<unsigned char *>(out)));
+}
+
+drr_status drr_slab_read_header(const void *slab, size_t bytes, drr_slab_info *out) {
+    if (slab == nullptr || out == nullptr) return DRR_ERR_ARGUMENT;
+    drr::SlabHeader header;
+    const Status status = drr::read_slab_header(static_cast<const unsigned char *>(slab), bytes, &header);
+    if (status == Status::ok) *out = to_c(header);
+    return to_c(status);
+}
+
+drr_status drr_attach_slab(drr_context *ctx, int32_t view, const void *slab, size_t bytes) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    return to_c(core(ctx)->attach_slab(view, slab, bytes));
+}
+
+drr_status drr_slab_load_begin(drr_context *ctx, int32_t view, size_t bytes) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    return to_c(core(ctx)->load_slab_begin(view, bytes));
+}
+
+drr_status drr_slab_load_chunk(drr_context *ctx, int32_t view, const void *chunk, size_t bytes) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    return to_c(core(ctx)->load_slab_chunk(view, chunk, bytes));
+}
+
+drr_status drr_slab_load_end(drr_context *ctx, int32_t view) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    return to_c(core(ctx)->load_slab_end(view));
+}
+
+drr_status drr_detach_slab(drr_context *ctx, int32_t view) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    return to_c(core(ctx)->detach_slab(view));
 }
 
 }  // extern "C"

@@ -32,6 +32,8 @@ Status Context::init(void *memory, std::size_t bytes, const Config &config, Cont
     context->config_ = config;
     context->layout_ = layout;
     context->magic_ = magic_value;
+    if (context->has_lightfield())
+        for (int view = 0; view < config.max_views; ++view) ::new (context->slabs() + view) SlabSlot;
     *out = context;
     return Status::ok;
 }
@@ -61,11 +63,16 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     status = scan_voxels(grid, threshold_hu, mu_water, &tissue);
     if (status != Status::ok) return status;
 
+    // Only a light field needs to tell this CT from others (one more pass over the voxels).
+    const std::uint64_t fingerprint = has_lightfield() ? drr::ct_fingerprint(grid, mu_water, threshold_hu) : 0;
+
     grid_ = grid;
     tissue_ = tissue;
     for (int a = 0; a < 3; ++a) isocenter_ct_mm_[a] = isocenter_ct_mm[a];
     trilinear_step_mm_ = step;
+    ct_fingerprint_ = fingerprint;
     has_volume_ = true;
+    detach_stale_slabs();
     return Status::ok;
 }
 
@@ -76,15 +83,19 @@ Status Context::set_view(int index, const ViewDesc &view) {
     if (status != Status::ok) return status;
     views()[index] = view;
     views_set_ |= std::uint64_t(1) << index;
+    detach_stale_slabs();
     return Status::ok;
 }
 
 Status Context::render(int view, Method method, const Pose &pose, float *image, std::size_t image_len) {
     if (image == nullptr) return Status::argument;
-    if (method != Method::siddon && method != Method::trilinear) return Status::argument;
+    if (method != Method::siddon && method != Method::trilinear && method != Method::lightfield)
+        return Status::argument;
     if (view < 0) return Status::argument;
     if (view >= config_.max_views) return Status::capacity;
-    const std::uint32_t feature = method == Method::siddon ? feature_siddon : feature_trilinear;
+    const std::uint32_t feature = method == Method::siddon      ? feature_siddon
+                                  : method == Method::trilinear ? feature_trilinear
+                                                                : feature_lightfield;
     if ((config_.features & feature) == 0) return Status::unsupported;
     const Status status = check_pose(pose);
     if (status != Status::ok) return status;
@@ -97,7 +108,13 @@ Status Context::render(int view, Method method, const Pose &pose, float *image, 
     job.clip = tissue_;
     job.method = method;
     job.trilinear_step_mm = trilinear_step_mm_;
-    job.fan = ray_fan_in_ct(desc, pose, Vec3(isocenter_ct_mm_[0], isocenter_ct_mm_[1], isocenter_ct_mm_[2]));
+    job.fan = ray_fan_in_ct(desc, pose, isocenter());
+    Slab slab;
+    if (method == Method::lightfield) {
+        const Status planned = plan_lightfield(view, job.fan, &slab, &job.lightfield);
+        if (planned != Status::ok) return planned;
+        job.slab = &slab;
+    }
     render_image(job, config_.threads, image);
     return Status::ok;
 }

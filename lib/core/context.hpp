@@ -4,12 +4,25 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "lightfield.hpp"
 #include "planner.hpp"
+#include "slab_header.hpp"
 #include "status.hpp"
 #include "types.hpp"
 #include "volume.hpp"
 
 namespace drr {
+
+// One view's slab: none, attached (borrowed from the caller or in the view's buffer), or being
+// loaded into the buffer.
+struct SlabSlot {
+    enum class State : std::int32_t { empty, attached, loading };
+    State state = State::empty;
+    bool in_buffer = false;                    // attached from the view's buffer (an offset, not a pointer)
+    const unsigned char *borrowed = nullptr;   // attached borrowed: the caller's blob
+    std::uint64_t expected = 0, received = 0;  // loading: bytes announced, bytes copied so far
+    SlabHeader header;                         // attached: the checked header
+};
 
 class Context {
 public:
@@ -23,6 +36,17 @@ public:
     Status set_view(int index, const ViewDesc &view);
     Status render(int view, Method method, const Pose &pose, float *image, std::size_t image_len);
 
+    // Light fields (context_slab.cpp); see drr.h for what each checks.
+    Status ct_fingerprint(std::uint64_t *out) const;
+    Status plan_slab(int view, const SearchSpace &search, const SlabSampling &sampling, SlabValueType type,
+                     SlabHeader *out) const;
+    Status render_slab_slice(const SlabHeader &header, int iu, int iv, float *slice, std::size_t slice_len);
+    Status attach_slab(int view, const void *blob, std::size_t bytes);
+    Status load_slab_begin(int view, std::size_t bytes);
+    Status load_slab_chunk(int view, const void *chunk, std::size_t bytes);
+    Status load_slab_end(int view);
+    Status detach_slab(int view);
+
     const Config &config() const { return config_; }
     const IndexBox &tissue_box() const { return tissue_; }
 
@@ -30,7 +54,29 @@ private:
     static constexpr std::uint64_t magic_value = 0x4452522d43545831ull;  // "DRR-CTX1"
 
     ViewDesc *views() { return reinterpret_cast<ViewDesc *>(reinterpret_cast<char *>(this) + layout_.views); }
+    const ViewDesc *views() const {
+        return reinterpret_cast<const ViewDesc *>(reinterpret_cast<const char *>(this) + layout_.views);
+    }
     bool view_is_set(int index) const { return (views_set_ >> index) & 1u; }
+    SlabSlot *slabs() { return reinterpret_cast<SlabSlot *>(reinterpret_cast<char *>(this) + layout_.slabs); }
+    const SlabSlot *slabs() const {
+        return reinterpret_cast<const SlabSlot *>(reinterpret_cast<const char *>(this) + layout_.slabs);
+    }
+    unsigned char *slab_buffer(int view) {
+        return reinterpret_cast<unsigned char *>(this) + layout_.slab_buffers + std::size_t(view) * layout_.slab_buffer_stride;
+    }
+    bool has_lightfield() const { return (config_.features & feature_lightfield) != 0; }
+    Vec3 isocenter() const { return vec(isocenter_ct_mm_); }
+    // Checks common to the slab calls: the feature, the view index; then volume and view set.
+    Status check_slab_call(int view) const;
+    // The checks of a whole blob shared by attach and load: header, length, payload checksum,
+    // then that it was made for this CT, isocentre and view.
+    Status check_slab_blob(int view, const unsigned char *blob, std::size_t bytes, SlabHeader *out) const;
+    Status check_slab_made_for(int view, const SlabHeader &header) const;
+    // Light-field rendering of view `view`: the attached slab and this fan's image in it.
+    Status plan_lightfield(int view, const RayFan &fan, Slab *slab, LightfieldImage *image);
+    // After a new volume or view: slabs made for another one are detached.
+    void detach_stale_slabs();
 
     std::uint64_t magic_ = 0;
     Config config_;
@@ -41,6 +87,7 @@ private:
     double isocenter_ct_mm_[3] = {0, 0, 0};
     double trilinear_step_mm_ = 1.0;
     std::uint64_t views_set_ = 0;
+    std::uint64_t ct_fingerprint_ = 0;  // light field only: of the volume set
 };
 
 }  // namespace drr

@@ -84,6 +84,17 @@ RayFan slab_slice_fan(const SlabGeometry &g, int iu, int iv, double far_depth) {
     return fan;
 }
 
+void slab_frame(const ViewDesc &view, const Vec3 &isocenter_ct, SlabGeometry *g) {
+    g->axis_u = vec(view.detector_u);
+    g->axis_v = vec(view.detector_v);
+    g->normal = g->axis_u.cross(g->axis_v).normalized();
+    const Vec3 source_room = vec(view.source_mm);
+    if (g->normal.dot(vec(view.detector_center_mm) - source_room) < 0.0) g->normal = -g->normal;
+    // At the identity pose x_ct = x_room + isocentre.
+    g->focal_origin = source_room + isocenter_ct;
+    g->image_origin = isocenter_ct;
+}
+
 Status plan_slab_geometry(const ViewDesc &view, const Vec3 &isocenter_ct, const SearchSpace &search,
                           const SlabSampling &sampling, const Vec3 &grid_low, const Vec3 &grid_high,
                           SlabGeometry *out) {
@@ -95,15 +106,8 @@ Status plan_slab_geometry(const ViewDesc &view, const Vec3 &isocenter_ct, const 
     if (!(sampling.focal_mm > 0.0) || !(sampling.image_mm > 0.0)) return Status::argument;
 
     SlabGeometry g;
-    g.axis_u = vec(view.detector_u);
-    g.axis_v = vec(view.detector_v);
-    g.normal = g.axis_u.cross(g.axis_v).normalized();
-    const Vec3 source_room = vec(view.source_mm);
-    if (g.normal.dot(vec(view.detector_center_mm) - source_room) < 0.0) g.normal = -g.normal;
-    const double source_to_detector = g.normal.dot(vec(view.detector_center_mm) - source_room);
-    // At the identity pose x_ct = x_room + isocentre.
-    g.focal_origin = source_room + isocenter_ct;
-    g.image_origin = isocenter_ct;
+    slab_frame(view, isocenter_ct, &g);
+    const double source_to_detector = g.normal.dot(vec(view.detector_center_mm) - vec(view.source_mm));
 
     // The pixel (0, 0) ray of the identity pose anchors the image lattice.
     const Pose identity{0, 0, 0, 0, 0, 0};

@@ -68,6 +68,10 @@ double slab_far_depth(const SlabGeometry &g, const Vec3 &grid_low, const Vec3 &g
 // slab order (s fastest), each the integral along the whole line.
 RayFan slab_slice_fan(const SlabGeometry &g, int iu, int iv, double far_depth);
 
+// The planes of `view`'s slab for a CT placed about `isocenter_ct`: normal, axes and origins of g
+// (the sample axes are left as they are).
+void slab_frame(const ViewDesc &view, const Vec3 &isocenter_ct, SlabGeometry *g);
+
 // Most samples along one slab axis, and in a whole slab (the payload's index must fit 2^40).
 inline constexpr int max_slab_axis_samples = 1 << 20;
 inline constexpr double max_slab_samples = 1099511627776.0;

@@ -18,6 +18,9 @@ enum class Status : std::int32_t {
     geometry = -10,
     capacity = -11,
     internal = -12,
+    version = -13,    // a slab of a format version this library does not read
+    checksum = -14,   // a slab whose bytes do not match its checksum
+    truncated = -15,  // a slab shorter than its header says
 };
 
 }  // namespace drr

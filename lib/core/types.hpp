@@ -17,8 +17,9 @@ inline constexpr double max_trilinear_samples = 4194304.0;
 enum Feature : std::uint32_t {
     feature_siddon = 1u << 0,
     feature_trilinear = 1u << 1,
+    feature_lightfield = 1u << 2,
 };
-inline constexpr std::uint32_t known_features = feature_siddon | feature_trilinear;
+inline constexpr std::uint32_t known_features = feature_siddon | feature_trilinear | feature_lightfield;
 
 enum class Method : std::int32_t { siddon = 1, trilinear = 2, lightfield = 3 };
 
@@ -31,6 +32,7 @@ struct Config {
     int max_rows = 1;
     std::uint32_t features = 0;
     double trilinear_step_mm = 0.0;  // 0: the volume's smallest spacing
+    std::uint64_t slab_buffer_bytes = 0;  // per view, for loaded slabs (light field only)
 };
 
 inline constexpr double default_mu_water_per_mm = 0.02;

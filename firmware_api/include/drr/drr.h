@@ -10,6 +10,8 @@
  *      its state in it and warms up its thread team. The memory stays the caller's: free it after
  *      the last call, there is no destroy function.
  *   3. drr_set_volume() once per CT, drr_set_view() once per imager.
+ *   3b. With light fields: drr_attach_slab() (borrowed) or drr_slab_load_begin/chunk/end()
+ *      (copied into the context) once per view, with a slab built offline by drr-slab.
  *   4. drr_render() as often as needed. From init on, no call allocates memory or throws, and
  *      the library itself takes no lock and makes no system call; each call's cost follows from
  *      the configuration.
@@ -45,7 +47,7 @@ extern "C" {
 #endif
 
 #define DRR_VERSION_MAJOR 0
-#define DRR_VERSION_MINOR 1
+#define DRR_VERSION_MINOR 2
 #define DRR_VERSION_PATCH 0
 /* MAJOR * 10000 + MINOR * 100 + PATCH, as drr_version_number() returns it. */
 #define DRR_VERSION_NUMBER (DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH)
@@ -93,14 +95,19 @@ typedef int32_t drr_status;
                                     source on the detector plane */
 #define DRR_ERR_CAPACITY (-11)   /* more than the configuration planned for: view index, detector size */
 #define DRR_ERR_INTERNAL (-12)   /* a defect of the library; please report it */
+#define DRR_ERR_VERSION (-13)    /* a slab of a format version this library does not read */
+#define DRR_ERR_CHECKSUM (-14)   /* a slab whose header or payload does not match its checksum: corrupt */
+#define DRR_ERR_TRUNCATED (-15)  /* a slab shorter than its header says */
 
 /* Feature bits of drr_config.features: what the scene needs. */
 #define DRR_FEATURE_SIDDON (1u << 0)    /* exact ray casting */
 #define DRR_FEATURE_TRILINEAR (1u << 1) /* fixed-step trilinear ray casting */
+#define DRR_FEATURE_LIGHTFIELD (1u << 2) /* light-field rendering from slabs, and slab building */
 
 /* Rendering methods of drr_render(). */
 #define DRR_METHOD_SIDDON 1    /* exact radiological path (Siddon, incremental form of Jacobs et al.) */
 #define DRR_METHOD_TRILINEAR 2 /* fixed-step trilinear sampling, midpoint rule */
+#define DRR_METHOD_LIGHTFIELD 3 /* quadrilinear interpolation of the view's attached slab */
 
 /* Defaults that a 0 in drr_volume selects. */
 #define DRR_DEFAULT_MU_WATER_PER_MM 0.02
@@ -123,6 +130,9 @@ typedef struct drr_config {
     uint32_t features;         /* in: DRR_FEATURE_* bits, at least one; methods outside it are refused */
     double trilinear_step_mm;  /* in: trilinear sampling step along the ray in mm; 0 = the volume's
                                   smallest voxel spacing; else DRR_MIN_SPACING_MM..DRR_MAX_COORDINATE_MM */
+    uint64_t slab_buffer_bytes; /* in: with DRR_FEATURE_LIGHTFIELD, bytes of slab (header included)
+                                  that the context holds per view for drr_slab_load_*(); 0 = slabs
+                                  are only borrowed (drr_attach_slab()). Must be 0 without light fields. */
 } drr_config;
 
 /* A CT volume. The voxels are borrowed: they must stay valid and unchanged while the context
@@ -219,15 +229,163 @@ DRR_NODISCARD drr_status drr_view_from_gantry(double sad_mm, double sid_mm, doub
 
 /*
  * Renders the DRR of view `view` with the CT at `pose`.
- *   method:    DRR_METHOD_SIDDON or DRR_METHOD_TRILINEAR, which must be in the configuration's features.
+ *   method:    DRR_METHOD_SIDDON, DRR_METHOD_TRILINEAR or DRR_METHOD_LIGHTFIELD, which must be in the
+ *              configuration's features. Light field: the view needs an attached slab (else
+ *              DRR_ERR_STATE); a pose whose rays leave the slab's samples is DRR_ERR_RANGE.
  *   pose:      in, finite.
  *   image:     out, cols * rows floats of that view, row-major (column index fastest, row 0 first),
  *              float-aligned; untouched unless the call returns DRR_OK.
  *   image_len: number of floats at image, at least cols * rows (else DRR_ERR_MEMORY).
- * Cost: one ray per pixel, proportional to the voxels each ray crosses inside the non-air box.
+ * Cost: one ray per pixel, proportional to the voxels each ray crosses inside the non-air box;
+ * with a light field 16 slab reads per pixel.
  */
 DRR_NODISCARD drr_status drr_render(drr_context *ctx, int32_t view, int32_t method, const drr_pose *pose, float *image,
                                     size_t image_len);
+
+/* ---------------------------------------------------------------------------------------------
+ * Light fields
+ *
+ * A slab holds the line integrals of a 4-D grid of rays for one view, built offline (drr-slab)
+ * for one CT, isocentre, view and search space. Each ray is given by where it crosses two planes
+ * parallel to the detector, in the CT frame: the focal plane (u, v) through the source at the
+ * identity pose and the image plane (s, t) through the isocentre. A light-field pixel is the
+ * quadrilinear interpolation of the 16 samples around its ray.
+ *
+ * Slab file/blob: DRR_SLAB_HEADER_BYTES of header (little-endian, written and read by the two
+ * calls below, its last 8 bytes a checksum of the rest), then the payload: samples
+ * (iu, iv, is, it) at index ((iu * v.count + iv) * t.count + it) * s.count + is, s fastest, each
+ * a little-endian float32, binary16 or uint16 (times `scale`). Payload checksum:
+ * drr_slab_checksum() of the payload bytes.
+ * ------------------------------------------------------------------------------------------- */
+#define DRR_SLAB_FORMAT_VERSION 1
+#define DRR_SLAB_HEADER_BYTES 1024 /* the payload starts here: 64-byte aligned in an aligned blob */
+#define DRR_SLAB_ALIGNMENT 64      /* a borrowed or loaded slab blob's alignment */
+#define DRR_MAX_SLAB_AXIS_SAMPLES 1048576
+
+/* Value types of a slab's samples. */
+#define DRR_SLAB_F32 1 /* float32 line integrals */
+#define DRR_SLAB_F16 2 /* IEEE binary16, rounded to nearest even */
+#define DRR_SLAB_U16 3 /* uint16 units of `scale` (the slab's largest integral / 65535), rounded */
+
+/* Poses a registration may try: lo[k] <= pose <= hi[k] for rx, ry, rz (degrees), tx, ty, tz (mm). */
+typedef struct drr_search_space {
+    double lo[6];
+    double hi[6];
+} drr_search_space;
+
+/* Samples k = 0 .. count-1 of one slab axis lie at first_mm + k * step_mm in their plane. */
+typedef struct drr_slab_axis {
+    double first_mm;
+    double step_mm;
+    int32_t count;
+} drr_slab_axis;
+
+/* What a slab header holds: what it was built for, its geometry and its payload. */
+typedef struct drr_slab_info {
+    uint32_t version;            /* DRR_SLAB_FORMAT_VERSION */
+    int32_t value_type;          /* DRR_SLAB_F32, _F16 or _U16 */
+    double scale;                /* U16: line integral per unit (> 0); 1 for the others */
+    drr_search_space search;     /* the search space it covers */
+    double focal_mm, image_mm;   /* sample spacing on the focal and image planes */
+    drr_view view;               /* the view it was built for (room frame) */
+    double isocenter_ct_mm[3];   /* the isocentre it was built for */
+    uint64_t ct_fingerprint;     /* drr_ct_fingerprint() of the CT it was built from */
+    double normal[3];            /* CT frame, unit, the planes' normal from source to detector */
+    double axis_u[3], axis_v[3]; /* CT frame, unit: the in-plane axes of both planes */
+    double focal_origin_mm[3];   /* CT frame: u = v = 0 (the source at the identity pose) */
+    double image_origin_mm[3];   /* CT frame: s = t = 0 (the isocentre) */
+    drr_slab_axis u, v, s, t;    /* the sample grid */
+    uint64_t payload_bytes;      /* u.count * v.count * s.count * t.count * bytes per value */
+    uint64_t payload_checksum;   /* drr_slab_checksum() of the payload */
+    int32_t shard_index;         /* 0 .. shard_count-1; a shard holds slices (iu, iv) number   */
+    int32_t shard_count;         /* shard_index * n / shard_count up to (shard_index+1) * n / shard_count
+                                    of the n = u.count * v.count, as float32; 1 = the whole slab.
+                                    Only whole slabs attach. */
+} drr_slab_info;
+
+/*
+ * 64-bit checksum of `bytes` bytes at `data` (the slab's payload and header checksum).
+ *   data: in, may be NULL only when bytes is 0. out: written on success.
+ * Costs one pass over the bytes.
+ */
+DRR_NODISCARD drr_status drr_slab_checksum(const void *data, size_t bytes, uint64_t *out);
+
+/*
+ * Fingerprint of the context's CT (dimensions, spacing, origin, voxel type and bytes, mu of
+ * water, air threshold): what a slab records to be refused for any other CT. Needs
+ * DRR_FEATURE_LIGHTFIELD (computed once, in drr_set_volume()) and a volume (else DRR_ERR_STATE).
+ */
+DRR_NODISCARD drr_status drr_ct_fingerprint(const drr_context *ctx, uint64_t *out);
+
+/*
+ * Plans the slab of view `view` for the context's CT and isocentre: planes, extents (every ray of
+ * every pose in `search` plus one sample of margin) and payload size. Fills every field of *out
+ * but payload_checksum (0), with shard_index 0 and shard_count 1; scale is 1.
+ *   search: in. focal_mm, image_mm: sample spacing, > 0.
+ *   value_type: DRR_SLAB_*.
+ * Errors: DRR_ERR_UNSUPPORTED without DRR_FEATURE_LIGHTFIELD, DRR_ERR_STATE without volume or
+ * view, DRR_ERR_ARGUMENT for reversed bounds or too many samples, DRR_ERR_GEOMETRY when some pose
+ * in the search space puts part of the volume box outside the space between source and detector.
+ */
+DRR_NODISCARD drr_status drr_slab_plan(const drr_context *ctx, int32_t view, const drr_search_space *search,
+                                       double focal_mm, double image_mm, int32_t value_type, drr_slab_info *out);
+
+/*
+ * Computes slice (iu, iv) of a planned slab with the exact (Siddon) walk on the context's thread
+ * team: s.count * t.count float32 line integrals in payload order (s fastest), bitwise the same
+ * for any thread count. Needs DRR_FEATURE_SIDDON and DRR_FEATURE_LIGHTFIELD.
+ *   info: in, from drr_slab_plan() for this context's CT (else DRR_ERR_MISMATCH).
+ *   iu, iv: 0..u.count-1, 0..v.count-1 (else DRR_ERR_ARGUMENT).
+ *   slice: out, slice_len floats, at least s.count * t.count (else DRR_ERR_MEMORY).
+ */
+DRR_NODISCARD drr_status drr_slab_render_slice(drr_context *ctx, const drr_slab_info *info, int32_t iu, int32_t iv,
+                                               float *slice, size_t slice_len);
+
+/*
+ * Writes the DRR_SLAB_HEADER_BYTES header of *info (its checksum included) to `out`.
+ *   out: out, `bytes` >= DRR_SLAB_HEADER_BYTES (else DRR_ERR_MEMORY); untouched on failure.
+ * Errors: DRR_ERR_FORMAT when *info is not a consistent header (see drr_slab_read_header()).
+ */
+DRR_NODISCARD drr_status drr_slab_write_header(const drr_slab_info *info, void *out, size_t bytes);
+
+/*
+ * Reads and checks a slab's header from the first `bytes` bytes at `slab` (no alignment needed).
+ * Errors, in the order checked: DRR_ERR_TRUNCATED (bytes < DRR_SLAB_HEADER_BYTES), DRR_ERR_FORMAT
+ * (not a slab: wrong magic), DRR_ERR_VERSION, DRR_ERR_CHECKSUM (header), DRR_ERR_FORMAT
+ * (inconsistent fields: value type, counts, sizes, non-finite or non-unit vectors).
+ * The payload is not read.
+ */
+DRR_NODISCARD drr_status drr_slab_read_header(const void *slab, size_t bytes, drr_slab_info *out);
+
+/*
+ * Attaches a slab blob (header + payload, `bytes` long, DRR_SLAB_ALIGNMENT aligned) to view
+ * `view`, borrowed: it must stay valid and unchanged while attached. Checks, in order: the header
+ * as drr_slab_read_header() does, a whole slab (shard_count 1, else DRR_ERR_FORMAT), its length
+ * (DRR_ERR_TRUNCATED), the payload checksum (DRR_ERR_CHECKSUM, one pass over the payload), then
+ * that it was made for this CT (fingerprint), isocentre and view, with geometry derived from
+ * that view (DRR_ERR_MISMATCH). On any failure nothing is attached and an earlier slab stays.
+ * Needs DRR_FEATURE_LIGHTFIELD, a volume and the view set (DRR_ERR_STATE).
+ * drr_set_volume() detaches slabs made for another CT or isocentre, drr_set_view() a view's slab
+ * made for another view.
+ */
+DRR_NODISCARD drr_status drr_attach_slab(drr_context *ctx, int32_t view, const void *slab, size_t bytes);
+
+/*
+ * Loads a slab into the context's own buffer for view `view` (drr_config.slab_buffer_bytes), in
+ * chunks of any size, so that the controller can stream it from its storage:
+ *   drr_slab_load_begin(): detaches the view's slab and expects `bytes` bytes
+ *     (<= slab_buffer_bytes, else DRR_ERR_CAPACITY; 0 or no buffer: DRR_ERR_ARGUMENT / UNSUPPORTED).
+ *   drr_slab_load_chunk(): appends `bytes` bytes at `chunk` (more than expected: DRR_ERR_CAPACITY).
+ *   drr_slab_load_end(): needs all the bytes (else DRR_ERR_TRUNCATED), then checks the slab as
+ *     drr_attach_slab() does and attaches it. On failure the view has no slab.
+ * A chunk call outside begin..end is DRR_ERR_STATE.
+ */
+DRR_NODISCARD drr_status drr_slab_load_begin(drr_context *ctx, int32_t view, size_t bytes);
+DRR_NODISCARD drr_status drr_slab_load_chunk(drr_context *ctx, int32_t view, const void *chunk, size_t bytes);
+DRR_NODISCARD drr_status drr_slab_load_end(drr_context *ctx, int32_t view);
+
+/* Detaches view `view`'s slab, if any (also stops a load). */
+DRR_NODISCARD drr_status drr_detach_slab(drr_context *ctx, int32_t view);
 
 #ifdef __cplusplus
 }
