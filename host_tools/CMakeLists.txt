@@ -4,6 +4,7 @@ find_package(TIFF REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # --- file formats (host_tools/io) ---
 add_subdirectory(io)
@@ -12,9 +13,10 @@ add_subdirectory(io)
 add_subdirectory(phantom)
 
 # --- programs ---
-add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/session.cpp)
+add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/progress.cpp common/scene.cpp
+  common/session.cpp common/slab_build.cpp common/slab_file.cpp)
 target_include_directories(drr_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drr_tool_common PUBLIC drr::drr drr_io drr_phantom)
+target_link_libraries(drr_tool_common PUBLIC drr::drr drr_io drr_phantom PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(drr-render drr_render.cpp)
 target_link_libraries(drr-render PRIVATE drr_tool_common CLI11::CLI11)
@@ -22,8 +24,11 @@ target_link_libraries(drr-render PRIVATE drr_tool_common CLI11::CLI11)
 add_executable(drr-phantom drr_phantom.cpp)
 target_link_libraries(drr-phantom PRIVATE drr_tool_common CLI11::CLI11)
 
+add_executable(drr-slab drr_slab.cpp)
+target_link_libraries(drr-slab PRIVATE drr_tool_common CLI11::CLI11)
+
 add_executable(drr-bench drr_bench.cpp bench/machine.cpp bench/plastimatch_peer.cpp)
 target_include_directories(drr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-bench PRIVATE drr_tool_common CLI11::CLI11)
 
-install(TARGETS drr-render drr-phantom drr-bench RUNTIME DESTINATION bin)
+install(TARGETS drr-render drr-phantom drr-slab drr-bench RUNTIME DESTINATION bin)

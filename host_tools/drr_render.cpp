@@ -12,13 +12,18 @@
 #include "common/ct_input.hpp"
 #include "common/median.hpp"
 #include "common/parse.hpp"
+#include "common/scene.hpp"
 #include "common/session.hpp"
+#include "common/slab_file.hpp"
 #include "io/preview.hpp"
 #include "io/tiff.hpp"
 
 namespace {
 
 struct Options {
+    std::string scene;
+    int view = 0;
+    std::string slab;
     std::string ct;
     std::string isocenter;
     double sad = 1000.0;
@@ -38,37 +43,92 @@ struct Options {
     int repeat = 1;
 };
 
-int run(const Options &o) {
+// The scene the options describe: a scene file, or one gantry view and the CT given on the line.
+drr::tools::Scene scene_of(const Options &o, bool threads_given) {
     using namespace drr::tools;
+    if (!o.scene.empty()) {
+        Scene scene = load_scene(o.scene);
+        if (threads_given) scene.threads = o.threads;
+        if (o.step > 0.0) scene.trilinear_step_mm = o.step;
+        return scene;
+    }
+    Scene scene = default_scene();
+    scene.ct_file = o.ct;
+    scene.units = units_from_name(o.units);
+    scene.mu_water_per_mm = o.mu_water;
+    scene.air_threshold_hu = o.air_threshold;
+    if (!o.isocenter.empty()) {
+        scene.has_isocenter = true;
+        scene.isocenter_ct_mm = parse_triple(o.isocenter, "--isocenter");
+    }
     const std::array<int, 2> size = parse_size(o.size);
-    const drr_pose pose = parse_pose(o.pose);
-    const int32_t method = method_from_name(o.method);
-
-    CtInput ct = load_ct(o.ct, units_from_name(o.units), o.mu_water, o.air_threshold);
-    const std::array<double, 3> iso = o.isocenter.empty() ? ct.voxels.centre_mm()
-                                                          : parse_triple(o.isocenter, "--isocenter");
-
-    const uint32_t feature = method == DRR_METHOD_SIDDON ? DRR_FEATURE_SIDDON : DRR_FEATURE_TRILINEAR;
-    Session session(make_config(o.threads, 1, size[0], size[1], feature, o.step));
-    session.set_volume(ct.volume, iso.data());
     drr_view view;
     check(drr_view_from_gantry(o.sad, o.sid, o.gantry, size[0], size[1], o.pixel, &view), "drr_view_from_gantry");
-    session.set_view(0, view);
+    scene.views = {view};
+    scene.threads = o.threads;
+    scene.trilinear_step_mm = o.step;
+    return scene;
+}
+
+// Hands view `index`'s slab file to the context: borrowed as it lies in memory, or (when the
+// scene says the controller loads slabs) copied into the context in 1 MiB chunks.
+drr::tools::SlabBlob attach_slab(const drr::tools::Session &session, const drr::tools::Scene &scene, int index,
+                                 const std::string &path) {
+    using namespace drr::tools;
+    drr_slab_info info;
+    SlabBlob blob = read_slab_file(path, &info);
+    if (scene.slab.loaded) {
+        check(drr_slab_load_begin(session.context(), index, blob.size()), "drr_slab_load_begin");
+        constexpr std::size_t chunk = std::size_t(1) << 20;
+        for (std::size_t at = 0; at < blob.size(); at += chunk)
+            check(drr_slab_load_chunk(session.context(), index, blob.data() + at, std::min(chunk, blob.size() - at)),
+                  "drr_slab_load_chunk");
+        check(drr_slab_load_end(session.context(), index), "drr_slab_load_end (" + path + ")");
+    } else {
+        check(drr_attach_slab(session.context(), index, blob.data(), blob.size()), "drr_attach_slab (" + path + ")");
+    }
+    return blob;
+}
+
+int run(const Options &o, bool threads_given) {
+    using namespace drr::tools;
+    const drr_pose pose = parse_pose(o.pose);
+    const int32_t method = method_from_name(o.method);
+    Scene scene = scene_of(o, threads_given);
+    if (o.view < 0 || o.view >= int(scene.views.size()))
+        throw std::invalid_argument("--view " + std::to_string(o.view) + ": the scene has " +
+                                    std::to_string(scene.views.size()) + " view(s)");
+    const drr_view view = scene.views[std::size_t(o.view)];
+    const std::array<int, 2> size{view.cols, view.rows};
+
+    CtInput ct = load_scene_ct(scene);
+    const std::array<double, 3> iso = scene_isocenter(scene, ct);
+    // The context holds what this render needs: its one method, the scene's views.
+    scene.features = feature_of_method(method);
+    std::uint64_t slab_bytes = 0;
+    const std::string slab_path = o.slab.empty() ? scene_slab_path(scene, o.view) : o.slab;
+    if (method == DRR_METHOD_LIGHTFIELD)
+        slab_bytes = read_slab_header_file(slab_path).payload_bytes + DRR_SLAB_HEADER_BYTES;
+    Session session(scene_config(scene, slab_bytes));
+    session.set_volume(ct.volume, iso.data());
+    for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
+    SlabBlob slab{0};
+    if (method == DRR_METHOD_LIGHTFIELD) slab = attach_slab(session, scene, o.view, slab_path);
 
     std::vector<float> image;
     std::vector<double> ms;
     for (int r = 0; r < o.repeat; ++r) {
         const auto start = std::chrono::steady_clock::now();
-        session.render(0, method, pose, image);
+        session.render(o.view, method, pose, image);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     }
     drr::io::write_tiff_float(o.output, image.data(), size[0], size[1]);
     if (!o.preview.empty()) drr::io::write_preview(o.preview, image.data(), size[0], size[1]);
 
     const float peak = *std::max_element(image.begin(), image.end());
-    std::printf("%s: %s %dx%d, gantry %.1f deg, %d thread%s: %.2f ms per DRR (median of %d), max line integral %.3f\n",
-                ct.description.c_str(), method_name(method), size[0], size[1], o.gantry, o.threads,
-                o.threads == 1 ? "" : "s", median(ms), o.repeat, double(peak));
+    std::printf("%s: %s, view %d %dx%d, %d thread%s: %.2f ms per DRR (median of %d), max line integral %.3f\n",
+                ct.description.c_str(), method_name(method), o.view, size[0], size[1], scene.threads,
+                scene.threads == 1 ? "" : "s", median(ms), o.repeat, double(peak));
     std::printf("wrote %s%s%s\n", o.output.c_str(), o.preview.empty() ? "" : " and ", o.preview.c_str());
     return 0;
 }
@@ -77,36 +137,55 @@ int run(const Options &o) {
 
 int main(int argc, char **argv) {
     Options o;
-    CLI::App app{"drr-render: a Digitally Reconstructed Radiograph of a CT, written as a 32-bit float TIFF of "
-                 "line integrals (dimensionless). Lengths in mm, angles in degrees; frames as in README.md."};
-    app.add_option("--ct", o.ct, "CT as MetaImage (.mha, or .mhd + raw; MET_SHORT or MET_FLOAT, compressed or "
-                                 "not); without it, the embedded default torso phantom (256^3 at 2 mm)")
+    CLI::App app{
+        "drr-render: a Digitally Reconstructed Radiograph of a CT, written as a 32-bit float TIFF of "
+        "line integrals (dimensionless). Lengths in mm, angles in degrees; frames as in README.md."};
+    auto *scene = app.add_option("--scene", o.scene,
+                                 "scene file (JSON, see README.md): CT, isocentre, views, "
+                                 "slab; excludes the CT and geometry options below")
+                      ->check(CLI::ExistingFile);
+    app.add_option("--view", o.view, "view of the scene to render")->capture_default_str();
+    app.add_option("--slab", o.slab, "light slab file for --method lightfield (default: the scene's slab.file)")
         ->check(CLI::ExistingFile);
-    app.add_option("--isocenter", o.isocenter, "x,y,z: CT point put at the isocentre (default: volume centre)");
-    app.add_option("--sad", o.sad, "source to isocentre distance, mm")->capture_default_str();
-    app.add_option("--sid", o.sid, "source to detector distance, mm")->capture_default_str();
-    app.add_option("--gantry", o.gantry, "gantry angle about the room y axis, degrees")->capture_default_str();
-    app.add_option("--size", o.size, "detector COLSxROWS in pixels")->capture_default_str();
-    app.add_option("--pixel", o.pixel, "detector pixel pitch, mm")->capture_default_str();
+    auto *ct = app.add_option("--ct", o.ct,
+                              "CT as MetaImage (.mha, or .mhd + raw; MET_SHORT or MET_FLOAT, compressed or "
+                              "not); without it, the embedded default torso phantom (256^3 at 2 mm)")
+                   ->check(CLI::ExistingFile);
+    std::vector<CLI::Option *> scene_options{ct};
+    scene_options.push_back(
+        app.add_option("--isocenter", o.isocenter, "x,y,z: CT point put at the isocentre (default: volume centre)"));
+    scene_options.push_back(app.add_option("--sad", o.sad, "source to isocentre distance, mm")->capture_default_str());
+    scene_options.push_back(app.add_option("--sid", o.sid, "source to detector distance, mm")->capture_default_str());
+    scene_options.push_back(
+        app.add_option("--gantry", o.gantry, "gantry angle about the room y axis, degrees")->capture_default_str());
+    scene_options.push_back(app.add_option("--size", o.size, "detector COLSxROWS in pixels")->capture_default_str());
+    scene_options.push_back(app.add_option("--pixel", o.pixel, "detector pixel pitch, mm")->capture_default_str());
     app.add_option("--pose", o.pose, "rx,ry,rz,tx,ty,tz: CT pose in the room, degrees and mm")->capture_default_str();
-    app.add_option("--method", o.method, "siddon (exact) or trilinear (fixed step)")->capture_default_str();
+    app.add_option("--method", o.method, "siddon (exact), trilinear (fixed step) or lightfield (from --slab)")
+        ->capture_default_str();
     app.add_option("--step", o.step, "trilinear step along the ray, mm (0: smallest voxel spacing)")
         ->capture_default_str();
-    app.add_option("--threads", o.threads, "worker threads")->capture_default_str()->check(CLI::Range(1, 256));
-    app.add_option("--units", o.units, "what the voxels hold: hu (Hounsfield units) or mu (attenuation per mm)")
-        ->capture_default_str();
-    app.add_option("--mu-water", o.mu_water, "mu of water per mm for HU (0: 0.02)")->capture_default_str();
-    app.add_option("--air-threshold", o.air_threshold,
-                   "HU at or below which voxels count as air, left out of the ray box (0: -900)")
-        ->capture_default_str();
+    auto *threads = app.add_option("--threads", o.threads, "worker threads (with --scene: the scene's by default)")
+                        ->capture_default_str()
+                        ->check(CLI::Range(1, 256));
+    scene_options.push_back(
+        app.add_option("--units", o.units, "what the voxels hold: hu (Hounsfield units) or mu (attenuation per mm)")
+            ->capture_default_str());
+    scene_options.push_back(
+        app.add_option("--mu-water", o.mu_water, "mu of water per mm for HU (0: 0.02)")->capture_default_str());
+    scene_options.push_back(
+        app.add_option("--air-threshold", o.air_threshold,
+                       "HU at or below which voxels count as air, left out of the ray box (0: -900)")
+            ->capture_default_str());
     app.add_option("-o,--output", o.output, "output TIFF of line integrals (32-bit float)")->required();
     app.add_option("--preview", o.preview, "windowed preview: .png (8-bit) or .tif (16-bit), bone bright");
     app.add_option("--repeat", o.repeat, "render this many times and report the median time")
         ->capture_default_str()
         ->check(CLI::Range(1, 100000));
+    for (CLI::Option *option : scene_options) scene->excludes(option);
     CLI11_PARSE(app, argc, argv);
     try {
-        return run(o);
+        return run(o, threads->count() > 0);
     } catch (const std::exception &e) {
         std::fprintf(stderr, "drr-render: %s\n", e.what());
         return 1;

@@ -12,6 +12,7 @@ add_library(drr_core STATIC
   core/siddon_packet.cpp
   core/slab_geometry.cpp
   core/slab_header.cpp
+  core/slab_values.cpp
   core/threads.cpp
   core/trilinear.cpp
   core/trilinear_avx2.cpp

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev                                  # lib/: fixed-size geometry
   doctest-dev                                    # tests/
   libtiff-dev libpng-dev zlib1g-dev libcli11-dev # host_tools/
+  nlohmann-json3-dev                             # host_tools/: scene files
 )
 if [[ "${1:-}" == "--with-plastimatch" ]]; then
   packages+=(plastimatch)                        # the peer drr-bench compares against

@@ -269,6 +269,12 @@ drr_status drr_slab_render_slice(drr_context *ctx, const drr_slab_info *info, in
     return to_c(core(ctx)->render_slab_slice(to_core(*info), iu, iv, slice, slice_len));
 }
 
+drr_status drr_slab_encode_values(const float *values, size_t count, int32_t value_type, double scale, void *out) {
+    if ((values == nullptr || out == nullptr) && count != 0) return DRR_ERR_ARGUMENT;
+    return to_c(drr::encode_slab_values(values, count, drr::SlabValueType(value_type), scale,
+                                        static_cast<unsigned char *>(out)));
+}
+
 drr_status drr_slab_write_header(const drr_slab_info *info, void *out, size_t bytes) {
     if (info == nullptr || out == nullptr) return DRR_ERR_ARGUMENT;
     if (bytes < drr::slab_header_bytes) return DRR_ERR_MEMORY;

@@ -57,9 +57,18 @@ drr_config make_config(int threads, int views, int cols, int rows, uint32_t feat
 int32_t method_from_name(const std::string &name) {
     if (name == "siddon") return DRR_METHOD_SIDDON;
     if (name == "trilinear") return DRR_METHOD_TRILINEAR;
-    throw std::invalid_argument("unknown method '" + name + "' (siddon or trilinear)");
+    if (name == "lightfield") return DRR_METHOD_LIGHTFIELD;
+    throw std::invalid_argument("unknown method '" + name + "' (siddon, trilinear or lightfield)");
 }
 
-const char *method_name(int32_t method) { return method == DRR_METHOD_SIDDON ? "siddon" : "trilinear"; }
+const char *method_name(int32_t method) {
+    return method == DRR_METHOD_SIDDON ? "siddon" : method == DRR_METHOD_TRILINEAR ? "trilinear" : "lightfield";
+}
+
+uint32_t feature_of_method(int32_t method) {
+    return method == DRR_METHOD_SIDDON      ? DRR_FEATURE_SIDDON
+           : method == DRR_METHOD_TRILINEAR ? DRR_FEATURE_TRILINEAR
+                                            : DRR_FEATURE_LIGHTFIELD;
+}
 
 }  // namespace drr::tools

@@ -54,8 +54,10 @@ private:
 // A configuration for `views` views of up to cols x rows pixels with the given features.
 drr_config make_config(int threads, int views, int cols, int rows, uint32_t features, double trilinear_step_mm);
 
-// DRR_METHOD_* from "siddon" or "trilinear"; throws std::invalid_argument otherwise.
+// DRR_METHOD_* from "siddon", "trilinear" or "lightfield"; throws std::invalid_argument otherwise.
 int32_t method_from_name(const std::string &name);
 const char *method_name(int32_t method);
+// The DRR_FEATURE_* bit a method needs.
+uint32_t feature_of_method(int32_t method);
 
 }  // namespace drr::tools

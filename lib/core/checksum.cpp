@@ -51,8 +51,8 @@ void Checksum64::add(const void *data, std::size_t bytes) {
 }
 
 std::uint64_t Checksum64::value() const {
-    std::uint64_t h = rotate_left(lane_[0], 1) + rotate_left(lane_[1], 7) + rotate_left(lane_[2], 12) +
-                      rotate_left(lane_[3], 18);
+    std::uint64_t h =
+        rotate_left(lane_[0], 1) + rotate_left(lane_[1], 7) + rotate_left(lane_[2], 12) + rotate_left(lane_[3], 18);
     for (int k = 0; k < 4; ++k) h = (h ^ mix_word(0, lane_[k])) * prime1 + prime3;
     h += total_;
     // The bytes of the last, partial stripe, one at a time.

@@ -16,8 +16,8 @@ public:
 
 private:
     std::uint64_t lane_[4];
-    std::uint64_t total_ = 0;       // bytes fed
-    unsigned char pending_[32];     // a stripe not yet full
+    std::uint64_t total_ = 0;    // bytes fed
+    unsigned char pending_[32];  // a stripe not yet full
     std::size_t pending_bytes_ = 0;
 };
 

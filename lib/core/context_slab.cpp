@@ -25,9 +25,11 @@ bool close(const double *a, const double *b, int n, double tolerance) {
 bool close(const Vec3 &a, const Vec3 &b, double tolerance) { return (a - b).lpNorm<Eigen::Infinity>() <= tolerance; }
 
 bool same_view(const ViewDesc &a, const ViewDesc &b) {
-    return close(a.source_mm, b.source_mm, 3, same_mm) && close(a.detector_center_mm, b.detector_center_mm, 3, same_mm) &&
-           close(a.detector_u, b.detector_u, 3, same_direction) && close(a.detector_v, b.detector_v, 3, same_direction) &&
-           close(a.pixel_mm, b.pixel_mm, 2, same_mm) && a.cols == b.cols && a.rows == b.rows;
+    return close(a.source_mm, b.source_mm, 3, same_mm) &&
+           close(a.detector_center_mm, b.detector_center_mm, 3, same_mm) &&
+           close(a.detector_u, b.detector_u, 3, same_direction) &&
+           close(a.detector_v, b.detector_v, 3, same_direction) && close(a.pixel_mm, b.pixel_mm, 2, same_mm) &&
+           a.cols == b.cols && a.rows == b.rows;
 }
 
 }  // namespace
@@ -53,8 +55,7 @@ Status Context::plan_slab(int view, const SearchSpace &search, const SlabSamplin
     if (out == nullptr) return Status::argument;
     Status status = check_slab_call(view);
     if (status != Status::ok) return status;
-    if (type != SlabValueType::f32 && type != SlabValueType::f16 && type != SlabValueType::u16)
-        return Status::argument;
+    if (type != SlabValueType::f32 && type != SlabValueType::f16 && type != SlabValueType::u16) return Status::argument;
     double low[3], high[3];
     box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
     SlabHeader h;

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "status.hpp"
+
 namespace drr {
 
 enum class SlabValueType : std::int32_t { f32 = 1, f16 = 2, u16 = 3 };
@@ -57,5 +59,9 @@ inline std::uint16_t float_to_half(float f) {
     const std::uint32_t rounded = rebased + 0xfffu + ((rebased >> 13) & 1u);
     return std::uint16_t(sign | (rounded >> 13));
 }
+
+// Encodes line integrals as samples of `type` (little-endian bytes at `out`); see drr.h,
+// drr_slab_encode_values(). Checks every value before it writes a byte.
+Status encode_slab_values(const float *values, std::size_t count, SlabValueType type, double scale, unsigned char *out);
 
 }  // namespace drr

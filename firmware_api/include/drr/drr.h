@@ -342,6 +342,16 @@ DRR_NODISCARD drr_status drr_slab_render_slice(drr_context *ctx, const drr_slab_
                                                float *slice, size_t slice_len);
 
 /*
+ * Encodes `count` line integrals as slab samples of `value_type`, little-endian, to `out`
+ * (count * 4 bytes for F32, count * 2 otherwise): F32 as they are, F16 rounded to nearest even,
+ * U16 as round(value / scale) (scale > 0 and finite; a value above 65535 * scale is
+ * DRR_ERR_RANGE). Values must be finite and >= 0 (DRR_ERR_NOT_FINITE, DRR_ERR_ARGUMENT).
+ * `out` is untouched on failure. The scale a U16 slab records is its largest value / 65535.
+ */
+DRR_NODISCARD drr_status drr_slab_encode_values(const float *values, size_t count, int32_t value_type, double scale,
+                                                void *out);
+
+/*
  * Writes the DRR_SLAB_HEADER_BYTES header of *info (its checksum included) to `out`.
  *   out: out, `bytes` >= DRR_SLAB_HEADER_BYTES (else DRR_ERR_MEMORY); untouched on failure.
  * Errors: DRR_ERR_FORMAT when *info is not a consistent header (see drr_slab_read_header()).

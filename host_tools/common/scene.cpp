@@ -1,0 +1,321 @@
+#include "common/scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "common/session.hpp"
+
+namespace drr::tools {
+namespace {
+
+using nlohmann::json;
+
+constexpr double default_rotation_deg = 5.0;
+constexpr double default_translation_mm = 10.0;
+
+[[noreturn]] void fail(const std::string &where, const std::string &what) {
+    throw std::runtime_error(where + ": " + what);
+}
+
+// Refuses keys outside `allowed`, so that a misspelt key is an error and not a silent default.
+void only_keys(const json &object, const std::set<std::string> &allowed, const std::string &where) {
+    if (!object.is_object()) fail(where, "must be a JSON object");
+    for (auto it = object.begin(); it != object.end(); ++it)
+        if (allowed.count(it.key()) == 0) fail(where, "unknown key '" + it.key() + "'");
+}
+
+double number(const json &value, const std::string &where) {
+    if (!value.is_number()) fail(where, "must be a number");
+    const double x = value.get<double>();
+    if (!std::isfinite(x)) fail(where, "must be finite");
+    return x;
+}
+
+int integer(const json &value, const std::string &where) {
+    if (!value.is_number_integer()) fail(where, "must be an integer");
+    return value.get<int>();
+}
+
+template <std::size_t N>
+std::array<double, N> numbers(const json &value, const std::string &where) {
+    if (!value.is_array() || value.size() != N) fail(where, "must be an array of " + std::to_string(N) + " numbers");
+    std::array<double, N> out{};
+    for (std::size_t i = 0; i < N; ++i) out[i] = number(value[i], where + "[" + std::to_string(i) + "]");
+    return out;
+}
+
+void copy3(const std::array<double, 3> &from, double *to) { std::copy(from.begin(), from.end(), to); }
+
+drr_view gantry_view(double sad, double sid, double gantry, int cols, int rows, double pixel) {
+    drr_view view;
+    check(drr_view_from_gantry(sad, sid, gantry, cols, rows, pixel, &view), "drr_view_from_gantry");
+    return view;
+}
+
+drr_view read_view(const json &j, const std::string &where) {
+    if (j.contains("gantry_deg")) {
+        only_keys(j, {"gantry_deg", "sad_mm", "sid_mm", "cols", "rows", "pixel_mm"}, where);
+        for (const char *key : {"sad_mm", "sid_mm", "cols", "rows", "pixel_mm"})
+            if (!j.contains(key)) fail(where, std::string("a gantry view needs '") + key + "'");
+        drr_view view;
+        const drr_status status = drr_view_from_gantry(
+            number(j["sad_mm"], where + ".sad_mm"), number(j["sid_mm"], where + ".sid_mm"),
+            number(j["gantry_deg"], where + ".gantry_deg"), integer(j["cols"], where + ".cols"),
+            integer(j["rows"], where + ".rows"), number(j["pixel_mm"], where + ".pixel_mm"), &view);
+        if (status != DRR_OK) fail(where, drr_status_string(status));
+        return view;
+    }
+    only_keys(j, {"source_mm", "detector_center_mm", "detector_u", "detector_v", "pixel_mm", "cols", "rows"}, where);
+    for (const char *key : {"source_mm", "detector_center_mm", "detector_u", "detector_v", "pixel_mm", "cols", "rows"})
+        if (!j.contains(key)) fail(where, std::string("an explicit view needs '") + key + "' (or use gantry_deg)");
+    drr_view view{};
+    copy3(numbers<3>(j["source_mm"], where + ".source_mm"), view.source_mm);
+    copy3(numbers<3>(j["detector_center_mm"], where + ".detector_center_mm"), view.detector_center_mm);
+    copy3(numbers<3>(j["detector_u"], where + ".detector_u"), view.detector_u);
+    copy3(numbers<3>(j["detector_v"], where + ".detector_v"), view.detector_v);
+    const std::array<double, 2> pitch = numbers<2>(j["pixel_mm"], where + ".pixel_mm");
+    view.pixel_mm[0] = pitch[0];
+    view.pixel_mm[1] = pitch[1];
+    view.cols = integer(j["cols"], where + ".cols");
+    view.rows = integer(j["rows"], where + ".rows");
+    return view;
+}
+
+drr_search_space symmetric_search(double rotation_deg, double translation_mm) {
+    drr_search_space s;
+    for (int k = 0; k < 6; ++k) {
+        const double half = k < 3 ? rotation_deg : translation_mm;
+        s.lo[k] = -half;
+        s.hi[k] = half;
+    }
+    return s;
+}
+
+drr_search_space read_search(const json &j, const std::string &where) {
+    only_keys(j, {"rotation_deg", "translation_mm", "lo", "hi"}, where);
+    const bool bounds = j.contains("lo") || j.contains("hi");
+    if (bounds && (j.contains("rotation_deg") || j.contains("translation_mm")))
+        fail(where, "give either lo/hi or rotation_deg/translation_mm, not both");
+    drr_search_space s = symmetric_search(default_rotation_deg, default_translation_mm);
+    if (bounds) {
+        if (!j.contains("lo") || !j.contains("hi")) fail(where, "lo and hi go together");
+        const std::array<double, 6> lo = numbers<6>(j["lo"], where + ".lo"), hi = numbers<6>(j["hi"], where + ".hi");
+        for (int k = 0; k < 6; ++k) {
+            if (!(lo[k] <= hi[k])) fail(where, "lo must not exceed hi (entry " + std::to_string(k) + ")");
+            s.lo[k] = lo[k];
+            s.hi[k] = hi[k];
+        }
+        return s;
+    }
+    const auto half_widths = [&](const char *key, int first) {
+        if (!j.contains(key)) return;
+        const std::array<double, 3> h = numbers<3>(j[key], where + "." + key);
+        for (int a = 0; a < 3; ++a) {
+            if (h[a] < 0.0) fail(where + "." + key, "half-widths must be >= 0");
+            s.lo[first + a] = -h[a];
+            s.hi[first + a] = h[a];
+        }
+    };
+    half_widths("rotation_deg", 0);
+    half_widths("translation_mm", 3);
+    return s;
+}
+
+SlabSpec read_slab(const json &j, const std::string &where) {
+    only_keys(j, {"focal_mm", "image_mm", "value_type", "file", "loaded"}, where);
+    SlabSpec slab;
+    if (j.contains("focal_mm")) slab.focal_mm = number(j["focal_mm"], where + ".focal_mm");
+    if (j.contains("image_mm")) slab.image_mm = number(j["image_mm"], where + ".image_mm");
+    if (!(slab.focal_mm > 0.0) || !(slab.image_mm > 0.0)) fail(where, "sample spacings must be > 0");
+    if (j.contains("value_type")) {
+        if (!j["value_type"].is_string()) fail(where + ".value_type", "must be \"f32\", \"f16\" or \"u16\"");
+        try {
+            slab.value_type = slab_value_type_from_name(j["value_type"].get<std::string>());
+        } catch (const std::invalid_argument &e) {
+            fail(where + ".value_type", e.what());
+        }
+    }
+    if (j.contains("file")) {
+        if (!j["file"].is_string()) fail(where + ".file", "must be a string");
+        slab.file = j["file"].get<std::string>();
+    }
+    if (j.contains("loaded")) {
+        if (!j["loaded"].is_boolean()) fail(where + ".loaded", "must be true or false");
+        slab.loaded = j["loaded"].get<bool>();
+    }
+    return slab;
+}
+
+Scene scene_from_json(const json &j, const std::string &where) {
+    only_keys(j, {"ct", "isocenter_ct_mm", "views", "search_space", "methods", "threads", "trilinear_step_mm", "slab"},
+              where);
+    Scene scene = default_scene();
+    if (j.contains("ct")) {
+        const json &ct = j["ct"];
+        only_keys(ct, {"file", "units", "mu_water_per_mm", "air_threshold_hu"}, where + ".ct");
+        if (ct.contains("file")) {
+            if (!ct["file"].is_string()) fail(where + ".ct.file", "must be a string (empty: default phantom)");
+            scene.ct_file = ct["file"].get<std::string>();
+        }
+        if (ct.contains("units")) {
+            try {
+                scene.units = units_from_name(ct["units"].is_string() ? ct["units"].get<std::string>() : "");
+            } catch (const std::invalid_argument &e) {
+                fail(where + ".ct.units", e.what());
+            }
+        }
+        if (ct.contains("mu_water_per_mm"))
+            scene.mu_water_per_mm = number(ct["mu_water_per_mm"], where + ".ct.mu_water_per_mm");
+        if (ct.contains("air_threshold_hu"))
+            scene.air_threshold_hu = number(ct["air_threshold_hu"], where + ".ct.air_threshold_hu");
+    }
+    if (j.contains("isocenter_ct_mm")) {
+        scene.has_isocenter = true;
+        scene.isocenter_ct_mm = numbers<3>(j["isocenter_ct_mm"], where + ".isocenter_ct_mm");
+    }
+    if (j.contains("views")) {
+        const json &views = j["views"];
+        if (!views.is_array() || views.empty() || views.size() > DRR_MAX_VIEWS)
+            fail(where + ".views", "must be an array of 1.." + std::to_string(DRR_MAX_VIEWS) + " views");
+        scene.views.clear();
+        for (std::size_t k = 0; k < views.size(); ++k)
+            scene.views.push_back(read_view(views[k], where + ".views[" + std::to_string(k) + "]"));
+    }
+    if (j.contains("search_space")) scene.search = read_search(j["search_space"], where + ".search_space");
+    if (j.contains("methods")) {
+        const json &methods = j["methods"];
+        if (!methods.is_array() || methods.empty()) fail(where + ".methods", "must be a non-empty array of names");
+        scene.features = 0;
+        for (const json &m : methods) {
+            if (!m.is_string()) fail(where + ".methods", "names must be strings");
+            try {
+                scene.features |= feature_of_method(method_from_name(m.get<std::string>()));
+            } catch (const std::invalid_argument &e) {
+                fail(where + ".methods", e.what());
+            }
+        }
+    }
+    if (j.contains("threads")) {
+        scene.threads = integer(j["threads"], where + ".threads");
+        if (scene.threads < 1 || scene.threads > DRR_MAX_THREADS)
+            fail(where + ".threads", "must be 1.." + std::to_string(DRR_MAX_THREADS));
+    }
+    if (j.contains("trilinear_step_mm"))
+        scene.trilinear_step_mm = number(j["trilinear_step_mm"], where + ".trilinear_step_mm");
+    if (j.contains("slab")) scene.slab = read_slab(j["slab"], where + ".slab");
+    return scene;
+}
+
+json view_json(const drr_view &v) {
+    return json{{"source_mm", {v.source_mm[0], v.source_mm[1], v.source_mm[2]}},
+                {"detector_center_mm", {v.detector_center_mm[0], v.detector_center_mm[1], v.detector_center_mm[2]}},
+                {"detector_u", {v.detector_u[0], v.detector_u[1], v.detector_u[2]}},
+                {"detector_v", {v.detector_v[0], v.detector_v[1], v.detector_v[2]}},
+                {"pixel_mm", {v.pixel_mm[0], v.pixel_mm[1]}},
+                {"cols", v.cols},
+                {"rows", v.rows}};
+}
+
+}  // namespace
+
+Scene default_scene() {
+    Scene scene;
+    scene.views.push_back(gantry_view(1000.0, 1500.0, 0.0, 512, 512, 400.0 / 512.0));
+    scene.search = symmetric_search(default_rotation_deg, default_translation_mm);
+    scene.features = DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR | DRR_FEATURE_LIGHTFIELD;
+    return scene;
+}
+
+Scene load_scene(const std::string &path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open the scene file");
+    json j;
+    try {
+        j = json::parse(in);
+    } catch (const json::exception &e) {
+        throw std::runtime_error(path + ": not valid JSON: " + e.what());
+    }
+    Scene scene = scene_from_json(j, path);
+    scene.directory = std::filesystem::path(path).parent_path().string();
+    return scene;
+}
+
+std::string scene_json(const Scene &scene) {
+    json views = json::array();
+    for (const drr_view &v : scene.views) views.push_back(view_json(v));
+    json methods = json::array();
+    if (scene.features & DRR_FEATURE_SIDDON) methods.push_back("siddon");
+    if (scene.features & DRR_FEATURE_TRILINEAR) methods.push_back("trilinear");
+    if (scene.features & DRR_FEATURE_LIGHTFIELD) methods.push_back("lightfield");
+    json j{{"ct",
+            {{"file", scene.ct_file},
+             {"units", scene.units == Units::hu ? "hu" : "mu"},
+             {"mu_water_per_mm", scene.mu_water_per_mm},
+             {"air_threshold_hu", scene.air_threshold_hu}}},
+           {"views", views},
+           {"search_space", {{"lo", scene.search.lo}, {"hi", scene.search.hi}}},
+           {"methods", methods},
+           {"threads", scene.threads},
+           {"trilinear_step_mm", scene.trilinear_step_mm},
+           {"slab",
+            {{"focal_mm", scene.slab.focal_mm},
+             {"image_mm", scene.slab.image_mm},
+             {"value_type", slab_value_type_name(scene.slab.value_type)},
+             {"file", scene.slab.file},
+             {"loaded", scene.slab.loaded}}}};
+    if (scene.has_isocenter) j["isocenter_ct_mm"] = scene.isocenter_ct_mm;
+    return j.dump(2) + "\n";
+}
+
+CtInput load_scene_ct(const Scene &scene) {
+    std::string path = scene.ct_file;
+    if (!path.empty() && std::filesystem::path(path).is_relative() && !scene.directory.empty())
+        path = (std::filesystem::path(scene.directory) / path).string();
+    return load_ct(path, scene.units, scene.mu_water_per_mm, scene.air_threshold_hu);
+}
+
+std::array<double, 3> scene_isocenter(const Scene &scene, const CtInput &ct) {
+    return scene.has_isocenter ? scene.isocenter_ct_mm : ct.voxels.centre_mm();
+}
+
+drr_config scene_config(const Scene &scene, uint64_t slab_bytes) {
+    int cols = 1, rows = 1;
+    for (const drr_view &v : scene.views) {
+        cols = std::max(cols, v.cols);
+        rows = std::max(rows, v.rows);
+    }
+    drr_config config =
+        make_config(scene.threads, int(scene.views.size()), cols, rows, scene.features, scene.trilinear_step_mm);
+    if ((scene.features & DRR_FEATURE_LIGHTFIELD) && scene.slab.loaded) config.slab_buffer_bytes = slab_bytes;
+    return config;
+}
+
+std::string scene_slab_path(const Scene &scene, int view, const std::string &pattern) {
+    std::string path = pattern.empty() ? scene.slab.file : pattern;
+    const std::string key = "{view}";
+    for (std::size_t at = path.find(key); at != std::string::npos; at = path.find(key))
+        path.replace(at, key.size(), std::to_string(view));
+    if (pattern.empty() && std::filesystem::path(path).is_relative() && !scene.directory.empty())
+        path = (std::filesystem::path(scene.directory) / path).string();
+    return path;
+}
+
+int32_t slab_value_type_from_name(const std::string &name) {
+    if (name == "f32") return DRR_SLAB_F32;
+    if (name == "f16") return DRR_SLAB_F16;
+    if (name == "u16") return DRR_SLAB_U16;
+    throw std::invalid_argument("unknown slab value type '" + name + "' (f32, f16 or u16)");
+}
+
+const char *slab_value_type_name(int32_t type) {
+    return type == DRR_SLAB_F16 ? "f16" : type == DRR_SLAB_U16 ? "u16" : "f32";
+}
+
+}  // namespace drr::tools

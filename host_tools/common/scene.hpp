@@ -1,0 +1,67 @@
+#pragma once
+// A scene: one CT, its isocentre, the imagers, the search space of a registration, the methods
+// it uses and how its light slabs are sampled. Every host tool reads it (--scene FILE, JSON; the
+// format is in README.md, "Scene files"); without a file the tools use default_scene().
+// From a scene the tools derive the firmware configuration that holds what it needs, no more.
+#include <array>
+#include <string>
+#include <vector>
+
+#include "common/ct_input.hpp"
+#include "drr/drr.h"
+
+namespace drr::tools {
+
+struct SlabSpec {
+    double focal_mm = 10.0;  // sample spacing on the focal plane
+    double image_mm = 1.0;   // sample spacing on the image plane (at the isocentre)
+    int32_t value_type = DRR_SLAB_F32;
+    std::string file = "slab-view{view}.slab";  // where drr-slab writes view k's slab ({view} -> k)
+    bool loaded = false;                        // the controller copies slabs into the context (else borrows them)
+};
+
+struct Scene {
+    std::string ct_file;  // MetaImage; empty: the embedded default torso phantom
+    Units units = Units::hu;
+    double mu_water_per_mm = 0.0;   // 0: library default
+    double air_threshold_hu = 0.0;  // 0: library default
+    bool has_isocenter = false;     // else the volume centre
+    std::array<double, 3> isocenter_ct_mm{0, 0, 0};
+    std::vector<drr_view> views;
+    drr_search_space search{};
+    uint32_t features = 0;  // DRR_FEATURE_* of the methods it uses
+    int threads = 2;
+    double trilinear_step_mm = 0.0;
+    SlabSpec slab;
+    std::string directory;  // of the scene file: relative paths in it start here
+};
+
+// The default scene: torso phantom, one view at gantry 0 (SAD 1000, SID 1500, 512^2 pixels of
+// 400/512 mm), +-5 degrees and +-10 mm, all three methods, slab sampled 10 mm / 1 mm in float32.
+Scene default_scene();
+
+// Reads a scene file; throws std::runtime_error naming the file and the key on any error
+// (unknown keys included: a typo must not silently fall back to a default).
+Scene load_scene(const std::string &path);
+
+// The scene in JSON, as load_scene() reads it.
+std::string scene_json(const Scene &scene);
+
+// The CT of the scene (its file, or the default phantom).
+CtInput load_scene_ct(const Scene &scene);
+
+// The isocentre the scene puts the CT at: its own, or the centre of `ct`.
+std::array<double, 3> scene_isocenter(const Scene &scene, const CtInput &ct);
+
+// The firmware configuration of the scene for a controller: its views, largest detector,
+// methods and threads; with light fields loaded into the context, slab_bytes per view.
+drr_config scene_config(const Scene &scene, uint64_t slab_bytes);
+
+// `file` with "{view}" replaced by the view index, relative to the scene's directory.
+std::string scene_slab_path(const Scene &scene, int view, const std::string &pattern = "");
+
+// DRR_SLAB_* from "f32", "f16" or "u16" and back; throws std::invalid_argument otherwise.
+int32_t slab_value_type_from_name(const std::string &name);
+const char *slab_value_type_name(int32_t type);
+
+}  // namespace drr::tools

@@ -1,0 +1,90 @@
+#include "common/slab_build.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+namespace drr::tools {
+namespace {
+
+drr_config builder_config(const Scene &scene, int threads) {
+    Scene building = scene;
+    building.threads = threads;
+    building.features = DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD;
+    building.slab.loaded = false;
+    return scene_config(building, 0);
+}
+
+}  // namespace
+
+SlabBuilder::SlabBuilder(const Scene &s, int threads)
+    : scene(s), ct(load_scene_ct(s)), isocenter(scene_isocenter(s, ct)), session(builder_config(s, threads)) {
+    session.set_volume(ct.volume, isocenter.data());
+    for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
+}
+
+drr_slab_info SlabBuilder::plan(int view) const {
+    drr_slab_info info;
+    check(drr_slab_plan(session.context(), view, &scene.search, scene.slab.focal_mm, scene.slab.image_mm,
+                        scene.slab.value_type, &info),
+          "drr_slab_plan (view " + std::to_string(view) + ")");
+    return info;
+}
+
+std::vector<float> build_slices(SlabBuilder &builder, const drr_slab_info &info, std::uint64_t first, std::uint64_t end,
+                                Progress *progress) {
+    const std::size_t per_slice = std::size_t(info.s.count) * std::size_t(info.t.count);
+    std::vector<float> samples(std::size_t(end - first) * per_slice);
+    for (std::uint64_t slice = first; slice < end; ++slice) {
+        const int32_t iu = int32_t(slice / std::uint64_t(info.v.count));
+        const int32_t iv = int32_t(slice % std::uint64_t(info.v.count));
+        check(drr_slab_render_slice(builder.session.context(), &info, iu, iv,
+                                    samples.data() + std::size_t(slice - first) * per_slice, per_slice),
+              "drr_slab_render_slice");
+        if (progress != nullptr) progress->advance(1);
+    }
+    return samples;
+}
+
+std::vector<unsigned char> encode_payload(const std::vector<float> &samples, drr_slab_info *info) {
+    info->scale = 1.0;
+    if (info->value_type == DRR_SLAB_U16) {
+        const float largest = samples.empty() ? 0.0f : *std::max_element(samples.begin(), samples.end());
+        if (largest > 0.0f) info->scale = double(largest) / 65535.0;
+    }
+    const std::size_t bytes_per_value = info->value_type == DRR_SLAB_F32 ? 4 : 2;
+    std::vector<unsigned char> payload(samples.size() * bytes_per_value);
+    check(drr_slab_encode_values(samples.data(), samples.size(), info->value_type, info->scale, payload.data()),
+          "drr_slab_encode_values");
+    info->payload_bytes = payload.size();
+    return payload;
+}
+
+std::uint64_t parse_bytes(const std::string &text) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception &) {
+        throw std::invalid_argument("'" + text + "' is not a size in bytes");
+    }
+    std::string suffix = text.substr(used);
+    for (char &c : suffix) c = char(std::toupper(static_cast<unsigned char>(c)));
+    if (suffix.size() == 3 && suffix.substr(1) == "IB") suffix = suffix.substr(0, 1);
+    double unit = 1.0;
+    if (suffix == "K")
+        unit = 1024.0;
+    else if (suffix == "M")
+        unit = 1048576.0;
+    else if (suffix == "G")
+        unit = 1073741824.0;
+    else if (suffix == "T")
+        unit = 1099511627776.0;
+    else if (!suffix.empty() && suffix != "B")
+        throw std::invalid_argument("'" + text + "': unknown size suffix");
+    if (!std::isfinite(value) || value < 0.0) throw std::invalid_argument("'" + text + "' is not a size in bytes");
+    return std::uint64_t(value * unit);
+}
+
+}  // namespace drr::tools

@@ -1,0 +1,202 @@
+// drr-slab: builds the light slab of every view of a scene (offline, on the host), prints a
+// slab file's header, or merges the shards of a build spread over several machines.
+#include <cinttypes>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "common/progress.hpp"
+#include "common/scene.hpp"
+#include "common/session.hpp"
+#include "common/slab_build.hpp"
+#include "common/slab_file.hpp"
+
+namespace {
+
+using namespace drr::tools;
+
+struct Options {
+    std::string scene;
+    std::string out;  // pattern with {view}; default: the scene's slab.file
+    int threads = 0;  // 0: the scene's
+    std::string max_bytes;
+    std::string shard;  // "K/N"
+    bool plan_only = false;
+    std::string info;
+    bool merge = false;
+    std::vector<std::string> shard_files;
+};
+
+std::pair<int, int> parse_shard(const std::string &text) {
+    int k = -1, n = 0;
+    char tail = 0;
+    if (std::sscanf(text.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || n < 1 || k < 0 || k >= n)
+        throw std::invalid_argument("--shard must be K/N with 0 <= K < N, not '" + text + "'");
+    return {k, n};
+}
+
+double mib(std::uint64_t bytes) { return double(bytes) / 1048576.0; }
+
+// What the controller's configuration holds, before anything is built.
+void print_plan(const SlabBuilder &builder, const std::vector<drr_slab_info> &plans) {
+    std::uint64_t largest = 0;
+    for (std::size_t k = 0; k < plans.size(); ++k) {
+        const drr_slab_info &p = plans[k];
+        const std::uint64_t file = p.payload_bytes + DRR_SLAB_HEADER_BYTES;
+        largest = std::max(largest, file);
+        std::printf("view %zu: slab %d x %d focal x %d x %d image samples (%.2f / %.2f mm), %s: %" PRIu64
+                    " bytes (%.1f MiB)\n",
+                    k, p.u.count, p.v.count, p.s.count, p.t.count, p.focal_mm, p.image_mm,
+                    slab_value_type_name(p.value_type), file, mib(file));
+    }
+    Scene borrowed = builder.scene, loaded = builder.scene;
+    borrowed.slab.loaded = false;
+    loaded.slab.loaded = true;
+    const drr_config with_borrowed = scene_config(borrowed, 0), with_loaded = scene_config(loaded, largest);
+    std::printf("controller context: %zu bytes with borrowed slabs, %zu bytes (%.1f MiB) with slabs loaded into it\n",
+                drr_context_size(&with_borrowed), drr_context_size(&with_loaded), mib(drr_context_size(&with_loaded)));
+}
+
+std::string shard_path(const std::string &path, int k, int n) {
+    return path + ".shard" + std::to_string(k) + "of" + std::to_string(n);
+}
+
+int build(const Options &o, const Scene &scene) {
+    const int threads = o.threads > 0 ? o.threads : scene.threads;
+    SlabBuilder builder(scene, threads);
+    std::vector<drr_slab_info> plans;
+    for (std::size_t k = 0; k < scene.views.size(); ++k) plans.push_back(builder.plan(int(k)));
+    std::printf("%s, %zu view%s, %d thread%s\n", builder.ct.description.c_str(), scene.views.size(),
+                scene.views.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
+    print_plan(builder, plans);
+    if (!o.max_bytes.empty()) {
+        const std::uint64_t limit = parse_bytes(o.max_bytes);
+        for (std::size_t k = 0; k < plans.size(); ++k)
+            if (plans[k].payload_bytes + DRR_SLAB_HEADER_BYTES > limit) {
+                std::fprintf(stderr,
+                             "drr-slab: view %zu's slab (%.1f MiB) exceeds --max-bytes %s; coarser sampling "
+                             "(slab.focal_mm, slab.image_mm), a 16-bit value type or a smaller search space "
+                             "make it smaller\n",
+                             k, mib(plans[k].payload_bytes + DRR_SLAB_HEADER_BYTES), o.max_bytes.c_str());
+                return 2;
+            }
+    }
+    if (o.plan_only) return 0;
+
+    const auto [shard_index, shard_count] = o.shard.empty() ? std::pair<int, int>{0, 1} : parse_shard(o.shard);
+    for (std::size_t k = 0; k < plans.size(); ++k) {
+        drr_slab_info info = plans[k];
+        const std::uint64_t slices = std::uint64_t(info.u.count) * std::uint64_t(info.v.count);
+        const std::uint64_t first = slices * std::uint64_t(shard_index) / std::uint64_t(shard_count);
+        const std::uint64_t end = slices * std::uint64_t(shard_index + 1) / std::uint64_t(shard_count);
+        Progress progress("view " + std::to_string(k), end - first, "slices");
+        const std::vector<float> samples = build_slices(builder, info, first, end, &progress);
+        progress.finish();
+        const std::string path = scene_slab_path(scene, int(k), o.out);
+        if (shard_count == 1) {
+            const std::vector<unsigned char> payload = encode_payload(samples, &info);
+            write_slab_file(path, info, payload.data());
+            std::printf("wrote %s\n", path.c_str());
+        } else {
+            // Shards hold float32: the U16 scale needs the whole slab, which the merge sees.
+            info.value_type = DRR_SLAB_F32;
+            info.scale = 1.0;
+            info.shard_index = shard_index;
+            info.shard_count = shard_count;
+            info.payload_bytes = samples.size() * sizeof(float);
+            write_slab_file(shard_path(path, shard_index, shard_count), info, samples.data());
+            std::printf("wrote %s\n", shard_path(path, shard_index, shard_count).c_str());
+        }
+    }
+    return 0;
+}
+
+// Whole-slab headers agree on everything but the shard and the payload.
+bool same_slab(drr_slab_info a, drr_slab_info b) {
+    for (drr_slab_info *p : {&a, &b}) {
+        p->shard_index = 0;
+        p->payload_bytes = 0;
+        p->payload_checksum = 0;
+    }
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+int merge(const Options &o, const Scene &scene) {
+    if (o.shard_files.empty()) throw std::invalid_argument("--merge needs the shard files");
+    if (o.out.empty()) throw std::invalid_argument("--merge needs --out, the merged slab's path");
+    std::map<int, std::pair<drr_slab_info, std::string>> shards;
+    for (const std::string &path : o.shard_files) {
+        drr_slab_info info;
+        read_slab_file(path, &info);  // checks the header; the payload is read again below
+        if (info.shard_count < 2) throw std::runtime_error(path + ": a whole slab, not a shard");
+        if (!shards.empty() && !same_slab(info, shards.begin()->second.first))
+            throw std::runtime_error(path + ": a shard of another slab");
+        if (!shards.emplace(info.shard_index, std::make_pair(info, path)).second)
+            throw std::runtime_error(path + ": shard " + std::to_string(info.shard_index) + " given twice");
+    }
+    const int count = shards.begin()->second.first.shard_count;
+    if (int(shards.size()) != count)
+        throw std::runtime_error("have " + std::to_string(shards.size()) + " of " + std::to_string(count) + " shards");
+    std::vector<float> samples;
+    for (const auto &[index, shard] : shards) {
+        drr_slab_info info;
+        const SlabBlob blob = read_slab_file(shard.second, &info);
+        if (blob.size() < DRR_SLAB_HEADER_BYTES + info.payload_bytes)
+            throw std::runtime_error(shard.second + ": truncated");
+        std::uint64_t sum = 0;
+        check(drr_slab_checksum(blob.payload(), std::size_t(info.payload_bytes), &sum), "drr_slab_checksum");
+        if (sum != info.payload_checksum) throw std::runtime_error(shard.second + ": payload checksum mismatch");
+        const auto *values = reinterpret_cast<const float *>(blob.payload());
+        samples.insert(samples.end(), values, values + info.payload_bytes / sizeof(float));
+    }
+    drr_slab_info whole = shards.begin()->second.first;
+    whole.shard_index = 0;
+    whole.shard_count = 1;
+    whole.value_type = scene.slab.value_type;
+    const std::vector<unsigned char> payload = encode_payload(samples, &whole);
+    write_slab_file(o.out, whole, payload.data());
+    std::printf("merged %d shards into %s (%s, %.1f MiB)\n", count, o.out.c_str(),
+                slab_value_type_name(whole.value_type), mib(whole.payload_bytes + DRR_SLAB_HEADER_BYTES));
+    return 0;
+}
+
+int run(const Options &o) {
+    if (!o.info.empty()) {
+        std::fputs(describe_slab(read_slab_header_file(o.info)).c_str(), stdout);
+        return 0;
+    }
+    const Scene scene = o.scene.empty() ? default_scene() : load_scene(o.scene);
+    if (!(scene.features & DRR_FEATURE_LIGHTFIELD))
+        std::fprintf(stderr, "drr-slab: note: the scene's methods do not list lightfield\n");
+    return o.merge ? merge(o, scene) : build(o, scene);
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    Options o;
+    CLI::App app{
+        "drr-slab: builds the light slab of each view of a scene with exact (Siddon) ray casting; the same "
+        "file bytes for any thread count. Prints the planned sizes first."};
+    app.add_option("--scene", o.scene, "scene file (JSON, see README.md); without it, the default scene")
+        ->check(CLI::ExistingFile);
+    app.add_option("-o,--out", o.out, "slab path, {view} replaced by the view index (default: the scene's slab.file)");
+    app.add_option("--threads", o.threads, "worker threads (default: the scene's)")->check(CLI::Range(1, 256));
+    app.add_option("--max-bytes", o.max_bytes, "refuse (exit 2) a slab file larger than this (e.g. 512MiB)");
+    app.add_option("--shard", o.shard, "K/N: build only shard K of N (slices split evenly), as OUT.shardKofN");
+    app.add_flag("--plan", o.plan_only, "print the planned slab and context sizes, build nothing");
+    app.add_option("--info", o.info, "print the header of this slab file and exit")->check(CLI::ExistingFile);
+    app.add_flag("--merge", o.merge, "merge the shard files given after the options into --out");
+    app.add_option("shards", o.shard_files, "shard files, with --merge");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        return run(o);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "drr-slab: %s\n", e.what());
+        return 1;
+    }
+}

@@ -1,0 +1,41 @@
+#include "slab_values.hpp"
+
+#include <cmath>
+
+namespace drr {
+namespace {
+
+void store_le16(std::uint16_t x, unsigned char *out) {
+    out[0] = static_cast<unsigned char>(x);
+    out[1] = static_cast<unsigned char>(x >> 8);
+}
+
+}  // namespace
+
+Status encode_slab_values(const float *values, std::size_t count, SlabValueType type, double scale,
+                          unsigned char *out) {
+    if (type != SlabValueType::f32 && type != SlabValueType::f16 && type != SlabValueType::u16) return Status::argument;
+    if (type == SlabValueType::u16 && (!std::isfinite(scale) || !(scale > 0.0))) return Status::argument;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (!std::isfinite(values[i])) return Status::not_finite;
+        if (values[i] < 0.0f) return Status::argument;
+        if (type == SlabValueType::u16 && std::nearbyint(double(values[i]) / scale) > 65535.0) return Status::range;
+    }
+    for (std::size_t i = 0; i < count; ++i) {
+        switch (type) {
+            case SlabValueType::f32: {
+                std::uint32_t bits;
+                std::memcpy(&bits, &values[i], sizeof bits);
+                for (int b = 0; b < 4; ++b) out[4 * i + std::size_t(b)] = static_cast<unsigned char>(bits >> (8 * b));
+                break;
+            }
+            case SlabValueType::f16: store_le16(float_to_half(values[i]), out + 2 * i); break;
+            case SlabValueType::u16:
+                store_le16(std::uint16_t(std::nearbyint(double(values[i]) / scale)), out + 2 * i);
+                break;
+        }
+    }
+    return Status::ok;
+}
+
+}  // namespace drr
