@@ -73,6 +73,7 @@ int build(const Options &o, const Scene &scene) {
     std::printf("%s, %zu view%s, %d thread%s\n", builder.ct.description.c_str(), scene.views.size(),
                 scene.views.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
     print_plan(builder, plans);
+    std::fflush(stdout);  // the plan before the progress bar on stderr
     if (!o.max_bytes.empty()) {
         const std::uint64_t limit = parse_bytes(o.max_bytes);
         for (std::size_t k = 0; k < plans.size(); ++k)

@@ -3,6 +3,7 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <new>
@@ -87,6 +88,14 @@ void write_slab_file(const std::string &path, drr_slab_info info, const void *pa
     if (error) fail(path, "cannot rename the finished slab into place: " + error.message());
 }
 
+SlabBlob make_slab_blob(drr_slab_info info, const void *payload) {
+    check(drr_slab_checksum(payload, std::size_t(info.payload_bytes), &info.payload_checksum), "drr_slab_checksum");
+    SlabBlob blob(DRR_SLAB_HEADER_BYTES + std::size_t(info.payload_bytes));
+    check(drr_slab_write_header(&info, blob.data(), DRR_SLAB_HEADER_BYTES), "drr_slab_write_header");
+    std::memcpy(blob.data() + DRR_SLAB_HEADER_BYTES, payload, std::size_t(info.payload_bytes));
+    return blob;
+}
+
 std::string describe_slab(const drr_slab_info &s) {
     char text[4096];
     const auto axis = [](const drr_slab_axis &a) {
@@ -94,7 +103,7 @@ std::string describe_slab(const drr_slab_info &s) {
         std::snprintf(line, sizeof line, "%d samples from %.4f mm, step %.4f mm", a.count, a.first_mm, a.step_mm);
         return std::string(line);
     };
-    const double samples = double(s.u.count) * s.v.count * s.s.count * s.t.count;
+    const double samples = double(s.payload_bytes) / (s.value_type == DRR_SLAB_F32 ? 4.0 : 2.0);
     std::snprintf(text, sizeof text,
                   "format version   %u\n"
                   "value type       %s (scale %.9g per unit)\n"

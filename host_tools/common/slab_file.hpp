@@ -37,6 +37,10 @@ SlabBlob read_slab_file(const std::string &path, drr_slab_info *info);
 // temporary file next to `path` and renames it, so that a failed build leaves no half slab.
 void write_slab_file(const std::string &path, drr_slab_info info, const void *payload);
 
+// A blob in memory as write_slab_file() would write it (checksum filled in): for attaching a
+// slab without a file.
+SlabBlob make_slab_blob(drr_slab_info info, const void *payload);
+
 // One line per header field, for drr-slab --info.
 std::string describe_slab(const drr_slab_info &info);
 

@@ -89,31 +89,25 @@ double text_width(const std::string &text, double font_size) {
     return 0.6 * font_size * static_cast<double>(characters);
 }
 
-// The tick value n * 10^exponent written exactly from its integer parts ("0.02", "1500",
-// "2.5e-5"), so labels never show binary rounding such as 0.30000000000000004.
+// The tick value n * 10^exponent written exactly from its integer parts, so labels never show
+// binary rounding such as 0.30000000000000004. Plain notation keeps max(0, -exponent) decimals so
+// the labels of one linear axis line up ("1.20", "1.25"); scientific drops trailing zeros ("2.5e-5").
 std::string scaled_integer_label(long long n, int exponent, bool scientific) {
-    if (n == 0) return "0";
-    while (n % 10 == 0) {
-        n /= 10;
-        ++exponent;
-    }
+    if (n == 0 && (scientific || exponent >= 0)) return "0";
     const std::string sign = n < 0 ? "-" : "";
-    const std::string digits = std::to_string(n < 0 ? -n : n);
-    const int length = static_cast<int>(digits.size());
+    std::string digits = std::to_string(n < 0 ? -n : n);
     if (scientific) {
-        const std::string mantissa = length > 1 ? digits.substr(0, 1) + "." + digits.substr(1) : digits;
-        return sign + mantissa + "e" + std::to_string(exponent + length - 1);
+        const int leading = exponent + static_cast<int>(digits.size()) - 1;
+        digits.erase(digits.find_last_not_of('0') + 1);
+        const std::string mantissa = digits.size() > 1 ? digits.substr(0, 1) + "." + digits.substr(1) : digits;
+        return sign + mantissa + "e" + std::to_string(leading);
     }
     if (exponent >= 0) return sign + digits + std::string(static_cast<std::size_t>(exponent), '0');
-    const int fraction = -exponent;
-    if (fraction >= length)
-        return sign + "0." + std::string(static_cast<std::size_t>(fraction - length), '0') + digits;
-    const auto split = static_cast<std::size_t>(length - fraction);
+    const auto fraction = static_cast<std::size_t>(-exponent);
+    if (digits.size() <= fraction) digits.insert(0, fraction - digits.size() + 1, '0');
+    const std::size_t split = digits.size() - fraction;
     return sign + digits.substr(0, split) + "." + digits.substr(split);
 }
-
-// Plain decimals read best near 1; beyond 0.001 .. 99999 "1e-4" style is shorter and clearer.
-bool wants_scientific(int leading_exponent) { return leading_exponent < -3 || leading_exponent > 4; }
 
 // ---------------------------------------------------------------------------------------------
 // Data and ranges.
@@ -123,7 +117,12 @@ struct Span {
     double lo, hi;
 };
 
-bool plottable(double value, bool log) { return std::isfinite(value) && (!log || value > 0); }
+// Beyond 1e+-300 the range and tick arithmetic (widths, powers of ten) would overflow or
+// underflow, and no report needs such values, so they are skipped like non-finite ones.
+bool plottable(double value, bool log) {
+    constexpr double kLimit = 1e300;
+    return std::isfinite(value) && std::abs(value) <= kLimit && (!log || value >= 1 / kLimit);
+}
 
 double to_axis_units(double value, bool log) { return log ? std::log10(value) : value; }
 
@@ -185,21 +184,62 @@ Span padded(Span span, bool log) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Ticks.
+// Geometry.
+
+struct Box {
+    double left, top, right, bottom;
+};
+
+// Maps data values to pixels along one direction.
+struct Axis {
+    Span span;  // axis units
+    bool log;
+    double from_px;  // pixel of span.lo
+    double to_px;    // pixel of span.hi
+
+    double pixel(double value) const {
+        const double fraction = (to_axis_units(value, log) - span.lo) / (span.hi - span.lo);
+        return from_px + fraction * (to_px - from_px);
+    }
+};
+
+// ---------------------------------------------------------------------------------------------
+// Ticks. Each kind of axis offers labellings from rich to sparse and takes the richest whose
+// labels do not collide at the axis' pixel length.
 
 struct Tick {
     double value;       // in data units (not log10)
-    bool major;         // majors get a full gridline and a longer tick
+    bool major;         // majors get a darker gridline and a longer tick
     std::string label;  // empty: an unlabelled minor tick
 };
 
-// A 1, 2 or 5 times a power of ten step giving about `target` intervals over `width`.
+std::size_t labelled_count(const std::vector<Tick> &ticks) {
+    return static_cast<std::size_t>(
+        std::count_if(ticks.begin(), ticks.end(), [](const Tick &t) { return !t.label.empty(); }));
+}
+
+// Whether neighbouring labels keep a gap: x labels sit side by side (their width counts), y
+// labels are stacked (their height counts).
+bool labels_fit(const std::vector<Tick> &ticks, const Axis &axis, bool horizontal) {
+    std::vector<std::pair<double, double>> extents;  // centre and half-size, in pixels
+    for (const Tick &tick : ticks)
+        if (!tick.label.empty())
+            extents.emplace_back(axis.pixel(tick.value),
+                                 0.5 * (horizontal ? text_width(tick.label, kTickFont) : kTickFont));
+    std::sort(extents.begin(), extents.end());
+    for (std::size_t i = 1; i < extents.size(); ++i)
+        if (extents[i].first - extents[i - 1].first < extents[i].second + extents[i - 1].second + 6) return false;
+    return true;
+}
+
+// A step of 1, 2 or 5 times a power of ten.
 struct NiceStep {
     int mantissa;
     int exponent;
     double value() const { return mantissa * std::pow(10.0, exponent); }
 };
 
+// The nice step giving about `target` intervals over `width`.
 NiceStep nice_step(double width, int target) {
     const double raw = width / target;
     int exponent = static_cast<int>(std::floor(std::log10(raw)));
@@ -212,16 +252,16 @@ NiceStep nice_step(double width, int target) {
     return {mantissa, exponent};
 }
 
-// Evenly spaced "nice" ticks over [lo, hi] in data units, all labelled.
-std::vector<Tick> linear_ticks(double lo, double hi) {
-    const NiceStep step = nice_step(hi - lo, 6);
+// Plain decimals read best near 1; beyond 0.001 .. 99999 "1e-4" style is shorter and clearer.
+bool wants_scientific(int leading_exponent) { return leading_exponent < -3 || leading_exponent > 4; }
+
+// Every multiple of `step` in [lo, hi] (data units), all labelled in one notation so they line up.
+std::vector<Tick> stepped_ticks(double lo, double hi, NiceStep step) {
     const double step_value = step.value();
     // The small slack keeps a tick that lands on an end despite rounding.
     const auto first = static_cast<long long>(std::ceil(lo / step_value - 1e-9));
     const auto last = static_cast<long long>(std::floor(hi / step_value + 1e-9));
     const double magnitude = std::max(std::abs(lo), std::abs(hi));
-    // One notation for the whole axis, so labels line up: scientific when the values are large or
-    // the step needs many decimals.
     const bool scientific = wants_scientific(static_cast<int>(std::floor(std::log10(magnitude)))) ||
                             wants_scientific(step.exponent);
     std::vector<Tick> ticks;
@@ -233,86 +273,114 @@ std::vector<Tick> linear_ticks(double lo, double hi) {
     return ticks;
 }
 
-// A label for the log tick m * 10^exponent, m in 1..9.
-std::string log_label(int mantissa, int exponent) {
-    return scaled_integer_label(mantissa, exponent, wants_scientific(exponent));
+// Nice ticks over [lo, hi] in data units: the most intervals whose labels fit on `axis`. When
+// none fit, the sparsest set that still has two labels: crowded labels beat no scale.
+std::vector<Tick> linear_ticks(double lo, double hi, const Axis &axis, bool horizontal) {
+    std::vector<Tick> best;
+    for (const int target : {8, 6, 4, 3, 2}) {
+        std::vector<Tick> ticks = stepped_ticks(lo, hi, nice_step(hi - lo, target));
+        if (best.empty() || labelled_count(ticks) >= 2) best = std::move(ticks);
+        if (labelled_count(best) >= 2 && labels_fit(best, axis, horizontal)) break;
+    }
+    return best;
 }
 
-// Decade ticks (every `stride`-th decade when there are many) over a span in log10 units.
-std::vector<Tick> decade_ticks(Span span) {
+// A log tick m * 10^exponent before its label is written: the notation depends on all of them.
+struct LogTick {
+    int mantissa;  // 1 for a decade, 2..9 between
+    int exponent;
+    bool major;
+    bool labelled;
+};
+
+// Decades in the span, labelled on multiples of `stride` (so sparse labels read 1e-6, 1e-3, 1);
+// the others stay as minor ticks unless there are so many that their gridlines would be clutter.
+void add_decades(std::vector<LogTick> &ticks, Span span, int stride) {
     const int first = static_cast<int>(std::ceil(span.lo - 1e-9));
     const int last = static_cast<int>(std::floor(span.hi + 1e-9));
-    // At most about 8 labelled decades, on multiples of the stride so they read 1e-6, 1e-3, 1, 1e3.
-    const int stride = std::max(1, static_cast<int>(std::ceil((last - first + 1) / 8.0)));
-    std::vector<Tick> ticks;
-    for (int e = first; e <= last; ++e)
-        if (((e % stride) + stride) % stride == 0) ticks.push_back({std::pow(10.0, e), true, log_label(1, e)});
-    return ticks;
+    for (int e = first; e <= last; ++e) {
+        const bool on_stride = ((e % stride) + stride) % stride == 0;
+        if (on_stride || last - first < 40) ticks.push_back({1, e, on_stride, on_stride});
+    }
 }
 
-// The 2..9 ticks inside each decade; `labelled` lists the mantissas that also get a label.
-std::vector<Tick> minor_ticks(Span span, const std::vector<int> &labelled) {
-    std::vector<Tick> ticks;
+// The 2..9 ticks of each decade inside the span; `labelled` lists the mantissas that get labels.
+void add_minors(std::vector<LogTick> &ticks, Span span, const std::vector<int> &labelled) {
     for (int e = static_cast<int>(std::floor(span.lo)); e <= static_cast<int>(std::floor(span.hi)); ++e) {
         for (int m = 2; m <= 9; ++m) {
             const double units = std::log10(static_cast<double>(m)) + e;
             if (units < span.lo || units > span.hi) continue;
             const bool has_label = std::find(labelled.begin(), labelled.end(), m) != labelled.end();
-            ticks.push_back({m * std::pow(10.0, e), false, has_label ? log_label(m, e) : std::string()});
+            ticks.push_back({m, e, false, has_label});
         }
     }
+}
+
+// Labels for log ticks, in one notation for the whole axis so plain and "e" labels never mix.
+std::vector<Tick> written_log_ticks(const std::vector<LogTick> &log_ticks) {
+    const bool scientific = std::any_of(log_ticks.begin(), log_ticks.end(),
+                                        [](const LogTick &t) { return t.labelled && wants_scientific(t.exponent); });
+    std::vector<Tick> ticks;
+    for (const LogTick &t : log_ticks)
+        ticks.push_back({t.mantissa * std::pow(10.0, t.exponent), t.major,
+                         t.labelled ? scaled_integer_label(t.mantissa, t.exponent, scientific) : std::string()});
     return ticks;
 }
 
-std::size_t labelled_count(const std::vector<Tick> &ticks) {
-    return static_cast<std::size_t>(
-        std::count_if(ticks.begin(), ticks.end(), [](const Tick &t) { return !t.label.empty(); }));
+std::vector<Tick> log_tick_set(Span span, int stride, bool with_minors, const std::vector<int> &labelled_minors) {
+    std::vector<LogTick> ticks;
+    add_decades(ticks, span, stride);
+    if (with_minors) add_minors(ticks, span, labelled_minors);
+    return written_log_ticks(ticks);
 }
 
-// Ticks for a log axis over a span in log10 units. Minor ticks only over a few decades, where
-// they are far enough apart to help; over less than about a decade, where decades alone would
-// leave the axis nearly unlabelled, the minors get labels too, and over a very narrow span plain
-// "nice" values are used instead.
-std::vector<Tick> log_ticks(Span span) {
-    std::vector<Tick> ticks = decade_ticks(span);
-    if (span.hi - span.lo > 4.5) return ticks;
-    const std::size_t decades = ticks.size();
-    std::vector<int> labelled;
-    if (decades < 2) labelled = {2, 5};
-    std::vector<Tick> minors = minor_ticks(span, labelled);
-    if (decades + labelled_count(minors) < 3) minors = minor_ticks(span, {2, 3, 4, 5, 6, 7, 8, 9});
-    if (decades + labelled_count(minors) < 2) return linear_ticks(std::pow(10.0, span.lo), std::pow(10.0, span.hi));
-    ticks.insert(ticks.end(), minors.begin(), minors.end());
+// Ticks for a log axis. Minor ticks only over a few decades, where they are far enough apart to
+// help. Labels: all of 1..9 if they fit, else 1, 2 and 5, else decades only, thinned until they
+// fit; a span too narrow for three labelled log ticks gets plain nice values if those give more.
+std::vector<Tick> log_ticks(const Axis &axis, bool horizontal) {
+    const Span span = axis.span;
+    const bool few_decades = span.hi - span.lo <= 4.5;
+    if (few_decades) {
+        for (const std::vector<int> &labelled : {std::vector<int>{2, 3, 4, 5, 6, 7, 8, 9}, std::vector<int>{2, 5}}) {
+            std::vector<Tick> ticks = log_tick_set(span, 1, true, labelled);
+            if (labelled_count(ticks) < 2 || !labels_fit(ticks, axis, horizontal)) continue;
+            // Two labels say little; under a decade or so plain values may say more.
+            if (labelled_count(ticks) >= 3) return ticks;
+            std::vector<Tick> plain = linear_ticks(std::pow(10.0, span.lo), std::pow(10.0, span.hi), axis, horizontal);
+            return labelled_count(plain) > labelled_count(ticks) ? plain : ticks;
+        }
+    }
+    std::vector<Tick> ticks = log_tick_set(span, 1, few_decades, {});
+    if (labelled_count(ticks) < 2)
+        return linear_ticks(std::pow(10.0, span.lo), std::pow(10.0, span.hi), axis, horizontal);
+    for (const int stride : {2, 3, 5, 10, 20, 50, 100}) {
+        if (labels_fit(ticks, axis, horizontal)) break;
+        // Crowded labels still beat a single one, which gives no scale at all.
+        std::vector<Tick> thinner = log_tick_set(span, stride, few_decades, {});
+        if (labelled_count(thinner) < 2) break;
+        ticks = std::move(thinner);
+    }
     return ticks;
 }
 
-std::vector<Tick> axis_ticks(Span span, bool log) { return log ? log_ticks(span) : linear_ticks(span.lo, span.hi); }
+std::vector<Tick> axis_ticks(const Axis &axis, bool horizontal) {
+    return axis.log ? log_ticks(axis, horizontal) : linear_ticks(axis.span.lo, axis.span.hi, axis, horizontal);
+}
 
 // ---------------------------------------------------------------------------------------------
-// Geometry.
-
-struct Box {
-    double left, top, right, bottom;
-};
-
-// Maps data values to pixels along one direction.
-struct Axis {
-    Span span;       // axis units
-    bool log;
-    double from_px;  // pixel of span.lo
-    double to_px;    // pixel of span.hi
-
-    double pixel(double value) const {
-        const double fraction = (to_axis_units(value, log) - span.lo) / (span.hi - span.lo);
-        return from_px + fraction * (to_px - from_px);
-    }
-};
+// Layout.
 
 struct Layout {
     double width, height;
     Box plot;
     Box legend;
 };
+
+// Top and bottom of the plot area: fixed bands for the title above and the x labels below. They
+// do not depend on the ticks, so the y ticks can be chosen before the left margin is known.
+std::pair<double, double> plot_rows(double height, const PlotSpec &spec) {
+    return {spec.title.empty() ? 20.0 : 48.0, height - 58};
+}
 
 double widest_label(const std::vector<Tick> &ticks, double font_size) {
     double widest = 0;
@@ -325,7 +393,7 @@ std::string legend_name(const VisibleSeries &series) {
     return series.points.empty() ? series.source->name + " (no data)" : series.source->name;
 }
 
-// Margins sized from the text that goes in them: y tick labels on the left, the legend on the right.
+// Left and right margins sized from the text in them: y tick labels on the left, the legend on the right.
 Layout make_layout(double width, double height, const PlotSpec &spec, const std::vector<Tick> &y_ticks,
                    const std::vector<VisibleSeries> &visible) {
     double widest_name = 0;
@@ -333,9 +401,8 @@ Layout make_layout(double width, double height, const PlotSpec &spec, const std:
         widest_name = std::max(widest_name, text_width(legend_name(series), kLegendFont));
     const double legend_width = std::clamp(widest_name + 52, 90.0, 0.3 * width);
     const double left = std::min(28 + widest_label(y_ticks, kTickFont) + 12, 0.25 * width);
-    const double top = spec.title.empty() ? 20 : 48;
-    const double bottom = 58;
-    const Box plot{left, top, width - legend_width - 24, height - bottom};
+    const auto [top, bottom] = plot_rows(height, spec);
+    const Box plot{left, top, width - legend_width - 24, bottom};
     const double legend_height = 10 + kLegendRow * static_cast<double>(visible.size());
     const Box legend{plot.right + 12, plot.top, plot.right + 12 + legend_width, plot.top + legend_height};
     return {width, height, plot, legend};
@@ -378,13 +445,20 @@ void append_marker(std::string &out, Shape shape, double x, double y, const char
                px(2 * h) + "\" fill=\"" + colour + "\"/>\n";
         break;
     }
-    case Shape::triangle: append_polygon(out, x, y, {{0, -1.3 * r}, {1.15 * r, 0.75 * r}, {-1.15 * r, 0.75 * r}}, colour); break;
-    case Shape::triangle_down: append_polygon(out, x, y, {{0, 1.3 * r}, {1.15 * r, -0.75 * r}, {-1.15 * r, -0.75 * r}}, colour); break;
-    case Shape::diamond: append_polygon(out, x, y, {{0, -1.25 * r}, {1.25 * r, 0}, {0, 1.25 * r}, {-1.25 * r, 0}}, colour); break;
+    case Shape::triangle:
+        append_polygon(out, x, y, {{0, -1.3 * r}, {1.15 * r, 0.75 * r}, {-1.15 * r, 0.75 * r}}, colour);
+        break;
+    case Shape::triangle_down:
+        append_polygon(out, x, y, {{0, 1.3 * r}, {1.15 * r, -0.75 * r}, {-1.15 * r, -0.75 * r}}, colour);
+        break;
+    case Shape::diamond:
+        append_polygon(out, x, y, {{0, -1.25 * r}, {1.25 * r, 0}, {0, 1.25 * r}, {-1.25 * r, 0}}, colour);
+        break;
     case Shape::plus: {
         const double a = 1.2 * r, b = 0.4 * r;
         append_polygon(out, x, y,
-                       {{-b, -a}, {b, -a}, {b, -b}, {a, -b}, {a, b}, {b, b}, {b, a}, {-b, a}, {-b, b}, {-a, b}, {-a, -b}, {-b, -b}},
+                       {{-b, -a}, {b, -a}, {b, -b}, {a, -b}, {a, b}, {b, b},
+                        {b, a}, {-b, a}, {-b, b}, {-a, b}, {-a, -b}, {-b, -b}},
                        colour);
         break;
     }
@@ -441,7 +515,10 @@ void append_frame(std::string &out, const Box &plot) {
 // Outward ticks below the frame, labels centred under them.
 void append_x_ticks(std::string &out, const Box &plot, const Axis &x, const std::vector<Tick> &ticks) {
     out += "<g stroke=\"#333333\" stroke-width=\"1\">\n";
-    for (const Tick &tick : ticks) append_line(out, x.pixel(tick.value), plot.bottom, x.pixel(tick.value), plot.bottom + (tick.major ? 5 : 3));
+    for (const Tick &tick : ticks) {
+        const double at = x.pixel(tick.value);
+        append_line(out, at, plot.bottom, at, plot.bottom + (tick.major ? 5 : 3));
+    }
     out += "</g>\n<g font-size=\"" + fixed(kTickFont, 0) + "\" fill=\"#333333\" text-anchor=\"middle\">\n";
     for (const Tick &tick : ticks)
         if (!tick.label.empty()) append_text(out, x.pixel(tick.value), plot.bottom + 18, tick.label, "");
@@ -452,7 +529,10 @@ void append_x_ticks(std::string &out, const Box &plot, const Axis &x, const std:
 // without relying on dominant-baseline, which some renderers ignore.
 void append_y_ticks(std::string &out, const Box &plot, const Axis &y, const std::vector<Tick> &ticks) {
     out += "<g stroke=\"#333333\" stroke-width=\"1\">\n";
-    for (const Tick &tick : ticks) append_line(out, plot.left - (tick.major ? 5 : 3), y.pixel(tick.value), plot.left, y.pixel(tick.value));
+    for (const Tick &tick : ticks) {
+        const double at = y.pixel(tick.value);
+        append_line(out, plot.left - (tick.major ? 5 : 3), at, plot.left, at);
+    }
     out += "</g>\n<g font-size=\"" + fixed(kTickFont, 0) + "\" fill=\"#333333\" text-anchor=\"end\">\n";
     for (const Tick &tick : ticks)
         if (!tick.label.empty()) append_text(out, plot.left - 8, y.pixel(tick.value) + 4, tick.label, "");
@@ -474,7 +554,8 @@ void append_axis_labels(std::string &out, const Layout &layout, const PlotSpec &
 void append_x_marks(std::string &out, const Box &plot, const Axis &x, const PlotSpec &spec) {
     out += "<g stroke=\"#555555\" stroke-width=\"1.2\" stroke-dasharray=\"6 4\">\n";
     for (const auto &mark : spec.x_marks)
-        if (plottable(mark.first, spec.log_x)) append_line(out, x.pixel(mark.first), plot.top, x.pixel(mark.first), plot.bottom);
+        if (plottable(mark.first, spec.log_x))
+            append_line(out, x.pixel(mark.first), plot.top, x.pixel(mark.first), plot.bottom);
     out += "</g>\n<g font-size=\"" + fixed(kMarkFont, 0) + "\" fill=\"#333333\">\n";
     int row = 0;
     for (const auto &mark : spec.x_marks) {
@@ -491,7 +572,8 @@ void append_x_marks(std::string &out, const Box &plot, const Axis &x, const Plot
 void append_y_marks(std::string &out, const Box &plot, const Axis &y, const PlotSpec &spec) {
     out += "<g stroke=\"#555555\" stroke-width=\"1.2\" stroke-dasharray=\"6 4\">\n";
     for (const auto &mark : spec.y_marks)
-        if (plottable(mark.first, spec.log_y)) append_line(out, plot.left, y.pixel(mark.first), plot.right, y.pixel(mark.first));
+        if (plottable(mark.first, spec.log_y))
+            append_line(out, plot.left, y.pixel(mark.first), plot.right, y.pixel(mark.first));
     out += "</g>\n<g font-size=\"" + fixed(kMarkFont, 0) + "\" fill=\"#333333\" text-anchor=\"end\">\n";
     for (const auto &mark : spec.y_marks) {
         if (!plottable(mark.first, spec.log_y) || mark.second.empty()) continue;
@@ -535,19 +617,21 @@ void append_point_labels(std::string &out, const Box &plot, const std::vector<Vi
                          const Axis &y) {
     const std::string font = "font-size=\"" + fixed(kPointLabelFont, 0) + "\"";
     for (const bool halo : {true, false}) {
-        out += halo ? "<g " + font + " fill=\"#ffffff\" stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\">\n"
+        out += halo ? "<g " + font +
+                          " fill=\"#ffffff\" stroke=\"#ffffff\" stroke-width=\"3\" stroke-linejoin=\"round\">\n"
                     : "<g " + font + " fill=\"#333333\">\n";
         for (const VisibleSeries &series : visible)
             for (const PlotPoint &point : series.points)
-                if (!point.label.empty()) append_point_label(out, plot, x.pixel(point.x), y.pixel(point.y), point.label);
+                if (!point.label.empty())
+                    append_point_label(out, plot, x.pixel(point.x), y.pixel(point.y), point.label);
         out += "</g>\n";
     }
 }
 
 void append_legend(std::string &out, const Box &legend, const std::vector<VisibleSeries> &visible) {
     if (visible.empty()) return;
-    out += "<rect x=\"" + px(legend.left) + "\" y=\"" + px(legend.top) + "\" width=\"" + px(legend.right - legend.left) +
-           "\" height=\"" + px(legend.bottom - legend.top) +
+    out += "<rect x=\"" + px(legend.left) + "\" y=\"" + px(legend.top) + "\" width=\"" +
+           px(legend.right - legend.left) + "\" height=\"" + px(legend.bottom - legend.top) +
            "\" fill=\"#ffffff\" stroke=\"#999999\" stroke-width=\"1\"/>\n";
     for (std::size_t i = 0; i < visible.size(); ++i) {
         const VisibleSeries &series = visible[i];
@@ -590,12 +674,14 @@ std::string svg_plot(const PlotSpec &spec) {
 
     const Span x_span = padded(data_span(visible, &PlotPoint::x, spec.x_marks, spec.log_x), spec.log_x);
     const Span y_span = padded(data_span(visible, &PlotPoint::y, spec.y_marks, spec.log_y), spec.log_y);
-    const std::vector<Tick> x_ticks = axis_ticks(x_span, spec.log_x);
-    const std::vector<Tick> y_ticks = axis_ticks(y_span, spec.log_y);
+    // y first: its ticks set the left margin, which sets the length the x labels must fit in.
+    const auto [top, bottom] = plot_rows(height, spec);
+    const std::vector<Tick> y_ticks = axis_ticks(Axis{y_span, spec.log_y, bottom, top}, false);
     const Layout layout = make_layout(width, height, spec, y_ticks, visible);
     const Box &plot = layout.plot;
     const Axis x{x_span, spec.log_x, plot.left, plot.right};
     const Axis y{y_span, spec.log_y, plot.bottom, plot.top};  // pixel y grows downwards
+    const std::vector<Tick> x_ticks = axis_ticks(x, true);
 
     append_document_start(out, layout, spec.title);
     append_grid(out, plot, x, x_ticks, y, y_ticks);

@@ -34,9 +34,9 @@ struct PlotSpec {
     int width = 900, height = 600;  // pixels; values below 320 x 240 are raised to that
 };
 
-// The whole SVG document. Points that are not finite, or not positive on a log axis, are skipped
-// and do not count for the axis range. With nothing left to plot the document still holds the
-// title and a "no data" note.
+// The whole SVG document. Points that are not finite, beyond 1e+-300 in magnitude, or not
+// positive on a log axis are skipped and do not count for the axis range (marks likewise). With
+// nothing left to plot the document still holds the title and a "no data" note.
 std::string svg_plot(const PlotSpec &spec);
 
 // svg_plot() written to `path` (overwritten). Throws std::runtime_error "<path>: <problem>" if the

@@ -1,0 +1,27 @@
+#include "common/image_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace drr::tools {
+
+ImageError image_error(const std::vector<float> &test, const std::vector<float> &reference) {
+    if (test.size() != reference.size() || reference.empty())
+        throw std::invalid_argument("image_error: images of different or zero size");
+    ImageError e;
+    double sum_squares = 0.0;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+        const double d = double(test[i]) - double(reference[i]);
+        sum_squares += d * d;
+        e.max_abs = std::max(e.max_abs, std::abs(d));
+    }
+    const auto [low, high] = std::minmax_element(reference.begin(), reference.end());
+    e.range = double(*high) - double(*low);
+    e.rmse = std::sqrt(sum_squares / double(reference.size()));
+    e.psnr_db = e.rmse > 0.0 ? 20.0 * std::log10(e.range / e.rmse) : std::numeric_limits<double>::infinity();
+    return e;
+}
+
+}  // namespace drr::tools
