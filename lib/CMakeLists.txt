@@ -6,6 +6,7 @@ add_library(drr_core STATIC
   core/context_slab.cpp
   core/geometry.cpp
   core/lightfield.cpp
+  core/lightfield_avx2.cpp
   core/planner.cpp
   core/render.cpp
   core/siddon.cpp

@@ -3,6 +3,7 @@
 // counting is on.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <limits>
@@ -158,5 +159,94 @@ TEST_CASE("After init, no call allocates: set volume, set view, render, errors")
         });
         CHECK_MESSAGE(calls == 0, threads, " threads: ", calls, " heap calls after init");
         std::free(memory);
+    }
+}
+
+TEST_CASE("After init, no light-field call allocates: slab building, attach, chunked load, render, errors") {
+    const int n = 24;
+    const auto voxels = textured_phantom(n);
+    const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
+    const drr_search_space search = {{-1, -1, -1, -2, -2, -2}, {1, 1, 1, 2, 2, 2}};
+    const uint32_t features = DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD;
+    for (int threads : {1, 2}) {
+        drr_view view;
+        REQUIRE(drr_view_from_gantry(300.0, 450.0, 20.0, 40, 32, 3.0, &view) == DRR_OK);
+        // A first context plans the slab, so that the counted one can be configured to load it.
+        // (Same thread count: contexts used from one thread share one OpenMP team.)
+        drr_slab_info planned;
+        {
+            const drr_config plan_cfg = make_config(threads, 1, 40, 32, features);
+            ContextMemory planner(plan_cfg);
+            REQUIRE(drr_set_volume(planner.ctx, &vol, origin_point()) == DRR_OK);
+            REQUIRE(drr_set_view(planner.ctx, 0, &view) == DRR_OK);
+            REQUIRE(drr_slab_plan(planner.ctx, 0, &search, 8.0, 2.0, DRR_SLAB_F32, &planned) == DRR_OK);
+        }
+        const size_t slice = size_t(planned.s.count) * size_t(planned.t.count);
+        const size_t blob_size = DRR_SLAB_HEADER_BYTES + planned.payload_bytes;
+        const size_t blob_room = (blob_size + 63) / 64 * 64;
+        auto *blob = static_cast<unsigned char *>(std::aligned_alloc(DRR_SLAB_ALIGNMENT, blob_room));
+        auto *corrupt = static_cast<unsigned char *>(std::aligned_alloc(DRR_SLAB_ALIGNMENT, blob_room));
+        float *payload = reinterpret_cast<float *>(blob + DRR_SLAB_HEADER_BYTES);
+
+        drr_config cfg = make_config(threads, 2, 40, 32, features);
+        cfg.slab_buffer_bytes = blob_size;
+        const size_t size = drr_context_size(&cfg);
+        void *memory = std::aligned_alloc(64, size);
+        drr_context *ctx = nullptr;
+        REQUIRE(drr_context_init(memory, size, &cfg, &ctx) == DRR_OK);
+
+        std::vector<float> image(40 * 32), loaded(40 * 32);
+        const drr_pose pose{0.5, -0.5, 1.0, 1.0, -1.5, 0.5};
+        const drr_pose outside{0.0, 0.0, 0.0, 100.0, 0.0, 0.0};
+        const size_t chunks[] = {1, 7, 4093};
+
+        const long calls = heap_calls_during([&] {
+            CHECK(drr_set_volume(ctx, &vol, origin_point()) == DRR_OK);
+            for (int v = 0; v < 2; ++v) CHECK(drr_set_view(ctx, v, &view) == DRR_OK);
+            // The slab, built as drr-slab builds it, into memory allocated beforehand.
+            drr_slab_info info;
+            CHECK(drr_slab_plan(ctx, 0, &search, 8.0, 2.0, DRR_SLAB_F32, &info) == DRR_OK);
+            for (int iu = 0; iu < info.u.count; ++iu)
+                for (int iv = 0; iv < info.v.count; ++iv) {
+                    float *at = payload + (size_t(iu) * size_t(info.v.count) + size_t(iv)) * slice;
+                    CHECK(drr_slab_render_slice(ctx, &info, iu, iv, at, slice) == DRR_OK);
+                }
+            CHECK(drr_slab_checksum(payload, info.payload_bytes, &info.payload_checksum) == DRR_OK);
+            CHECK(drr_slab_write_header(&info, blob, DRR_SLAB_HEADER_BYTES) == DRR_OK);
+            CHECK(drr_slab_read_header(blob, blob_size, &info) == DRR_OK);
+
+            // Borrowed on view 0, loaded in chunks on view 1.
+            CHECK(drr_attach_slab(ctx, 0, blob, blob_size) == DRR_OK);
+            for (int repeat = 0; repeat < 3; ++repeat)
+                CHECK(drr_render(ctx, 0, DRR_METHOD_LIGHTFIELD, &pose, image.data(), image.size()) == DRR_OK);
+            CHECK(drr_slab_load_begin(ctx, 1, blob_size) == DRR_OK);
+            for (size_t done = 0, k = 0; done < blob_size; ++k) {
+                const size_t bytes = std::min(chunks[k % 3], blob_size - done);
+                CHECK(drr_slab_load_chunk(ctx, 1, blob + done, bytes) == DRR_OK);
+                done += bytes;
+            }
+            CHECK(drr_slab_load_end(ctx, 1) == DRR_OK);
+            CHECK(drr_render(ctx, 1, DRR_METHOD_LIGHTFIELD, &pose, loaded.data(), loaded.size()) == DRR_OK);
+
+            // Refusals allocate nothing either.
+            CHECK(drr_render(ctx, 0, DRR_METHOD_LIGHTFIELD, &outside, image.data(), image.size()) == DRR_ERR_RANGE);
+            std::memcpy(corrupt, blob, blob_size);
+            corrupt[blob_size - 1] ^= 1;
+            CHECK(drr_attach_slab(ctx, 0, corrupt, blob_size) == DRR_ERR_CHECKSUM);
+            CHECK(drr_slab_load_begin(ctx, 1, blob_size) == DRR_OK);
+            CHECK(drr_slab_load_chunk(ctx, 1, blob, blob_size / 2) == DRR_OK);
+            CHECK(drr_slab_load_end(ctx, 1) == DRR_ERR_TRUNCATED);
+            CHECK(drr_detach_slab(ctx, 0) == DRR_OK);
+            CHECK(drr_render(ctx, 0, DRR_METHOD_LIGHTFIELD, &pose, image.data(), image.size()) == DRR_ERR_STATE);
+            (void)drr_status_string(DRR_ERR_CHECKSUM);
+        });
+        CHECK_MESSAGE(calls == 0, threads, " threads: ", calls, " heap calls after init");
+        // The calls did their work: the loaded slab renders as the borrowed one did.
+        CHECK(std::memcmp(image.data(), loaded.data(), image.size() * sizeof(float)) == 0);
+        // and it is an image of the phantom: rays cross tens of mm of water-like tissue (0.02 per mm).
+        CHECK(*std::max_element(image.begin(), image.end()) > 0.5f);
+        std::free(memory);
+        std::free(corrupt);
+        std::free(blob);
     }
 }

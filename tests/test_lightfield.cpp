@@ -83,7 +83,7 @@ std::vector<float> render(RenderJob job, const ViewDesc &view, const Pose &pose,
 
 }  // namespace
 
-TEST_CASE("Slab values: every half converts to float and back unchanged; floats round to nearest even") {
+TEST_CASE("Slab values: every half converts to float and back unchanged, floats round to nearest even") {
     for (std::uint32_t h = 0; h < 65536; ++h) {
         const float f = half_to_float(std::uint16_t(h));
         if (std::isnan(f)) {
@@ -219,7 +219,9 @@ TEST_CASE("Light field: poses inside the search space match Siddon to interpolat
     const std::vector<float> f32 = build_slab(ct.grid, slab.geometry, ct.low, ct.high);
     float top = 0;
     for (float x : f32) top = std::max(top, x);
-    std::vector<std::uint16_t> f16(f32.size()), u16(f32.size());
+    // Two leading values stand for the slab header: 16-bit kernels may read the word before a sample.
+    std::vector<std::uint16_t> f16_storage(f32.size() + 2), u16_storage(f32.size() + 2);
+    std::uint16_t *f16 = f16_storage.data() + 2, *u16 = u16_storage.data() + 2;
     const double scale = double(top) / 65535.0;
     for (std::size_t n = 0; n < f32.size(); ++n) {
         f16[n] = float_to_half(f32[n]);
@@ -247,11 +249,11 @@ TEST_CASE("Light field: poses inside the search space match Siddon to interpolat
             squared += double(full[p] - exact[p]) * double(full[p] - exact[p]);
         // The 16-bit types differ from float samples by their rounding alone: weights sum to 1.
         slab.type = SlabValueType::u16;
-        slab.samples = u16.data();
+        slab.samples = u16;
         slab.scale = scale;
         const std::vector<float> units = render(lf, view, pose);
         slab.type = SlabValueType::f16;
-        slab.samples = f16.data();
+        slab.samples = f16;
         const std::vector<float> half = render(lf, view, pose);
         for (std::size_t p = 0; p < full.size(); ++p) {
             REQUIRE(std::abs(units[p] - full[p]) <= 0.5 * scale + 1e-6 * top);
@@ -314,4 +316,59 @@ TEST_CASE("Light field: poses whose rays stay in the slab render, those that lea
     CHECK(in_swings(Pose{0, angle_for(swing + focal * 0.999), 0, 0, 0, 0}) == Status::ok);
     CHECK(in_swings(Pose{0, angle_for(swing + focal * 2.001), 0, 0, 0, 0}) == Status::range);
     CHECK(in_swings(Pose{0, -angle_for(swing + focal * 2.001), 0, 0, 0, 0}) == Status::range);
+}
+
+TEST_CASE("Light field: the AVX2 kernel gives the scalar kernel's bits, in every value type") {
+    if (!lightfield_detail::avx2_kernel_available()) return;  // nothing to compare on this CPU
+    const SmoothCt ct;
+    // 21 columns: blocks of 8 and a scalar tail in every row.
+    ViewDesc view;
+    REQUIRE(view_from_gantry(600.0, 900.0, 30.0, 21, 19, 8.0, &view) == Status::ok);
+    Slab slab;
+    REQUIRE(plan_slab_geometry(view, Vec3(0, 0, 0), small_search, {4.0, projected_pitch}, ct.low, ct.high,
+                               &slab.geometry) == Status::ok);
+    const std::vector<float> f32 = build_slab(ct.grid, slab.geometry, ct.low, ct.high);
+    float top = 0;
+    for (float x : f32) top = std::max(top, x);
+    std::vector<std::uint16_t> f16_storage(f32.size() + 2), u16_storage(f32.size() + 2);
+    std::uint16_t *f16 = f16_storage.data() + 2, *u16 = u16_storage.data() + 2;
+    const double scale = double(top) / 65535.0;
+    for (std::size_t n = 0; n < f32.size(); ++n) {
+        f16[n] = float_to_half(f32[n]);
+        u16[n] = std::uint16_t(std::lround(double(f32[n]) / scale));
+    }
+    const struct {
+        SlabValueType type;
+        const void *samples;
+        double scale;
+    } kinds[3] = {{SlabValueType::f32, f32.data(), 1.0}, {SlabValueType::f16, f16, 1.0}, {SlabValueType::u16, u16, scale}};
+    RenderJob lf;
+    lf.grid = &ct.grid;
+    lf.method = Method::lightfield;
+    lf.slab = &slab;
+    std::mt19937 rng(11);
+    // Beyond the search space too, up to where coverage ends: the clamps and the snapped weights.
+    std::uniform_real_distribution<double> angle(-3.0, 3.0), shift(-6.0, 6.0);
+    int compared = 0;
+    for (int n = 0; n < 40; ++n) {
+        const Pose pose = n == 0 ? Pose{0, 0, 0, 0, 0, 0}
+                                 : Pose{angle(rng), angle(rng), angle(rng), shift(rng), shift(rng), shift(rng)};
+        lf.fan = ray_fan_in_ct(view, pose, Vec3(0, 0, 0));
+        if (plan_lightfield_image(slab, lf.fan, &lf.lightfield) != Status::ok) continue;
+        REQUIRE(lf.lightfield.wide);
+        for (const auto &kind : kinds) {
+            slab.type = kind.type;
+            slab.samples = kind.samples;
+            slab.scale = kind.scale;
+            std::vector<float> wide(std::size_t(view.cols) * view.rows), scalar(wide.size());
+            lf.lightfield.wide = true;
+            render_image(lf, 2, wide.data());
+            lf.lightfield.wide = false;
+            render_image(lf, 2, scalar.data());
+            lf.lightfield.wide = true;
+            REQUIRE(std::memcmp(wide.data(), scalar.data(), wide.size() * sizeof(float)) == 0);
+        }
+        ++compared;
+    }
+    CHECK(compared >= 20);
 }

@@ -85,12 +85,15 @@ Status plan_lightfield_image(const Slab &slab, const RayFan &fan, LightfieldImag
             !inside(im.s0 + im.s_per_x * x, g.s.count) || !inside(im.t0 + im.t_per_y * y, g.t.count))
             return Status::range;
     }
+    // The AVX2 kernel indexes samples with int32 gathers.
+    im.wide = g.samples() < 2147483648.0 && lightfield_detail::avx2_kernel_available();
     *out = im;
     return Status::ok;
 }
 
 void lightfield_row(const Slab &slab, const LightfieldImage &image, int b, int a0, int a1, float *row) {
     const SlabGeometry &g = slab.geometry;
+    if (image.wide) a0 = lightfield_detail::row_avx2(slab, image, b, a0, a1, row);
     switch (slab.type) {
     case SlabValueType::f32: {
         const auto *p = static_cast<const float *>(slab.samples);

@@ -17,6 +17,8 @@ struct Slab {
     SlabGeometry geometry;
     SlabValueType type = SlabValueType::f32;
     double scale = 1.0;  // u16: line integral per unit; 1 otherwise
+    // 16-bit types: the 2 bytes before `samples` must be readable too (in a blob they are the
+    // header's), as the AVX2 kernel reads 32-bit words that end at a sample.
     const void *samples = nullptr;
 };
 
@@ -37,6 +39,7 @@ struct LightfieldImage {
     Affine2 along_u, along_v, depth;  // axis_u . w, axis_v . w, n . w
     double u0 = 0.0, u_per_x = 0.0, v0 = 0.0, v_per_y = 0.0;  // grid u = u0 + u_per_x * x, v likewise in y
     double s0 = 0.0, s_per_x = 0.0, t0 = 0.0, t_per_y = 0.0;
+    bool wide = false;  // 8 pixels at a time with AVX2 gathers (lightfield_avx2.cpp)
 };
 
 // Plans the image of `fan` (a view at some pose, CT frame). Status::range when a ray of the image
@@ -46,5 +49,13 @@ Status plan_lightfield_image(const Slab &slab, const RayFan &fan, LightfieldImag
 
 // Pixels a0 .. a1 - 1 of image row b.
 void lightfield_row(const Slab &slab, const LightfieldImage &image, int b, int a0, int a1, float *row);
+
+// The AVX2 copy of the row kernel (same bits), for x86-64 builds whose baseline lacks AVX2.
+namespace lightfield_detail {
+bool avx2_kernel_available();
+// Does pixels a0, a0 + 8, ... in blocks of 8 while a whole block fits before a1; returns the
+// first pixel it left to the scalar kernel. Sample indices must fit int32 (plan checks).
+int row_avx2(const Slab &slab, const LightfieldImage &image, int b, int a0, int a1, float *row);
+}  // namespace lightfield_detail
 
 }  // namespace drr

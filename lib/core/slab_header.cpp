@@ -188,10 +188,10 @@ Status read_slab_header(const unsigned char *in, std::size_t bytes, SlabHeader *
     for (int i = 3; i >= 0; --i) version = (version << 8) | in[8 + i];
     for (int i = 3; i >= 0; --i) header_size = (header_size << 8) | in[12 + i];
     if (version != slab_format_version) return Status::version;
-    if (header_size != slab_header_bytes) return Status::format;
     std::uint64_t stored = 0;
     for (int i = 7; i >= 0; --i) stored = (stored << 8) | in[checksum_offset + std::size_t(i)];
     if (checksum64(in, checksum_offset) != stored) return Status::checksum;
+    if (header_size != slab_header_bytes) return Status::format;
     SlabHeader h;
     h.version = version;
     Reader r(in);

@@ -252,7 +252,8 @@ DRR_NODISCARD drr_status drr_render(drr_context *ctx, int32_t view, int32_t meth
  * quadrilinear interpolation of the 16 samples around its ray.
  *
  * Slab file/blob: DRR_SLAB_HEADER_BYTES of header (little-endian, written and read by the two
- * calls below, its last 8 bytes a checksum of the rest), then the payload: samples
+ * calls below: bytes 0-7 the magic "DRR-SLAB", 8-11 the format version, 12-15 the header size,
+ * the last 8 bytes a checksum of the rest), then the payload: samples
  * (iu, iv, is, it) at index ((iu * v.count + iv) * t.count + it) * s.count + is, s fastest, each
  * a little-endian float32, binary16 or uint16 (times `scale`). Payload checksum:
  * drr_slab_checksum() of the payload bytes.
