@@ -13,9 +13,11 @@
 namespace drr::tools {
 
 struct SlabSpec {
-    double focal_mm = 10.0;  // sample spacing on the focal plane
-    double image_mm = 1.0;   // sample spacing on the image plane (at the isocentre)
-    int32_t value_type = DRR_SLAB_F32;
+    // The default scene's sampling: PSNR 46 dB against Siddon from 225 MiB (README.md, "Error
+    // against run time"); the image-plane spacing decides the error most.
+    double focal_mm = 10.0;   // sample spacing on the focal plane
+    double image_mm = 0.75;   // sample spacing on the image plane (at the isocentre)
+    int32_t value_type = DRR_SLAB_U16;
     std::string file = "slab-view{view}.slab";  // where drr-slab writes view k's slab ({view} -> k)
     bool loaded = false;                        // the controller copies slabs into the context (else borrows them)
 };
@@ -37,7 +39,7 @@ struct Scene {
 };
 
 // The default scene: torso phantom, one view at gantry 0 (SAD 1000, SID 1500, 512^2 pixels of
-// 400/512 mm), +-5 degrees and +-10 mm, all three methods, slab sampled 10 mm / 1 mm in float32.
+// 400/512 mm), +-5 degrees and +-10 mm, all three methods, slab sampled 10 mm / 0.75 mm in uint16.
 Scene default_scene();
 
 // Reads a scene file; throws std::runtime_error naming the file and the key on any error

@@ -12,10 +12,13 @@ constexpr std::uint64_t prime3 = 0x165667B19E3779F9ull;
 
 inline std::uint64_t rotate_left(std::uint64_t x, int r) { return (x << r) | (x >> (64 - r)); }
 
-// Little-endian on every target, so that a slab checks the same on any machine.
+// Words are read little-endian on every target, so that a slab checks the same on any machine.
 inline std::uint64_t load_le64(const unsigned char *p) {
-    std::uint64_t x = 0;
-    for (int i = 7; i >= 0; --i) x = (x << 8) | p[i];
+    std::uint64_t x;
+    std::memcpy(&x, p, sizeof x);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    x = __builtin_bswap64(x);
+#endif
     return x;
 }
 
