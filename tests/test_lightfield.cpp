@@ -73,6 +73,27 @@ std::vector<float> build_slab(const VoxelGrid &grid, const SlabGeometry &g, cons
     return samples;
 }
 
+// A float32 slab and its f16 and u16 copies (u16 in units of the largest sample / 65535). Two
+// leading values stand for the slab header: 16-bit kernels may read the word before a sample.
+struct SlabValues {
+    std::vector<float> f32;
+    float top = 0;
+    double scale = 1;
+    std::vector<std::uint16_t> f16_storage, u16_storage;
+
+    explicit SlabValues(std::vector<float> samples)
+        : f32(std::move(samples)), f16_storage(f32.size() + 2), u16_storage(f32.size() + 2) {
+        for (float x : f32) top = std::max(top, x);
+        scale = double(top) / 65535.0;
+        for (std::size_t n = 0; n < f32.size(); ++n) {
+            f16_storage[n + 2] = float_to_half(f32[n]);
+            u16_storage[n + 2] = std::uint16_t(std::lround(double(f32[n]) / scale));
+        }
+    }
+    const std::uint16_t *f16() const { return f16_storage.data() + 2; }
+    const std::uint16_t *u16() const { return u16_storage.data() + 2; }
+};
+
 std::vector<float> render(RenderJob job, const ViewDesc &view, const Pose &pose, int threads = 2) {
     job.fan = ray_fan_in_ct(view, pose, Vec3(0, 0, 0));
     std::vector<float> image(std::size_t(view.cols) * std::size_t(view.rows));
@@ -216,17 +237,11 @@ TEST_CASE("Light field: poses inside the search space match Siddon to interpolat
     Slab slab;
     REQUIRE(plan_slab_geometry(view, Vec3(0, 0, 0), small_search, {4.0, projected_pitch}, ct.low, ct.high,
                                &slab.geometry) == Status::ok);
-    const std::vector<float> f32 = build_slab(ct.grid, slab.geometry, ct.low, ct.high);
-    float top = 0;
-    for (float x : f32) top = std::max(top, x);
-    // Two leading values stand for the slab header: 16-bit kernels may read the word before a sample.
-    std::vector<std::uint16_t> f16_storage(f32.size() + 2), u16_storage(f32.size() + 2);
-    std::uint16_t *f16 = f16_storage.data() + 2, *u16 = u16_storage.data() + 2;
-    const double scale = double(top) / 65535.0;
-    for (std::size_t n = 0; n < f32.size(); ++n) {
-        f16[n] = float_to_half(f32[n]);
-        u16[n] = std::uint16_t(std::lround(double(f32[n]) / scale));
-    }
+    const SlabValues values(build_slab(ct.grid, slab.geometry, ct.low, ct.high));
+    const std::vector<float> &f32 = values.f32;
+    const std::uint16_t *f16 = values.f16(), *u16 = values.u16();
+    const float top = values.top;
+    const double scale = values.scale;
 
     RenderJob lf;
     lf.grid = &ct.grid;
@@ -327,16 +342,10 @@ TEST_CASE("Light field: the AVX2 kernel gives the scalar kernel's bits, in every
     Slab slab;
     REQUIRE(plan_slab_geometry(view, Vec3(0, 0, 0), small_search, {4.0, projected_pitch}, ct.low, ct.high,
                                &slab.geometry) == Status::ok);
-    const std::vector<float> f32 = build_slab(ct.grid, slab.geometry, ct.low, ct.high);
-    float top = 0;
-    for (float x : f32) top = std::max(top, x);
-    std::vector<std::uint16_t> f16_storage(f32.size() + 2), u16_storage(f32.size() + 2);
-    std::uint16_t *f16 = f16_storage.data() + 2, *u16 = u16_storage.data() + 2;
-    const double scale = double(top) / 65535.0;
-    for (std::size_t n = 0; n < f32.size(); ++n) {
-        f16[n] = float_to_half(f32[n]);
-        u16[n] = std::uint16_t(std::lround(double(f32[n]) / scale));
-    }
+    const SlabValues values(build_slab(ct.grid, slab.geometry, ct.low, ct.high));
+    const std::vector<float> &f32 = values.f32;
+    const std::uint16_t *f16 = values.f16(), *u16 = values.u16();
+    const double scale = values.scale;
     const struct {
         SlabValueType type;
         const void *samples;
