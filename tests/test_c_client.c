@@ -1,5 +1,6 @@
 /* A controller's use of drr.h, compiled as C99: the whole life cycle on a water box, checked
- * against its closed-form line integral. Exit status 0 on success. */
+ * against its closed-form line integral, then a light slab built, streamed into the context in
+ * chunks and rendered from. Exit status 0 on success. */
 #define _POSIX_C_SOURCE 200112L /* posix_memalign */
 #include <math.h>
 #include <stdio.h>
@@ -19,6 +20,51 @@ static void expect(int ok, const char *what) {
         fprintf(stderr, "FAILED: %s\n", what);
         ++failures;
     }
+}
+
+/* Builds view 0's slab with the builder context `builder`, then streams it into `ctx` in small
+ * chunks, as a controller reading its storage would, and renders the identity pose from it. */
+static void light_field_client(drr_context *builder, drr_context *ctx, float *image) {
+    drr_search_space search = {{-1, -1, -1, -1, -1, -1}, {1, 1, 1, 1, 1, 1}};
+    drr_slab_info info;
+    drr_pose identity = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    unsigned char *blob = NULL;
+    size_t slice, blob_bytes, at;
+    int32_t iu, iv;
+
+    expect(drr_slab_plan(builder, 0, &search, 8.0, 1.0 * 1000.0 / 1500.0, DRR_SLAB_F32, &info) == DRR_OK,
+           "slab plan");
+    slice = (size_t)info.s.count * (size_t)info.t.count;
+    blob_bytes = DRR_SLAB_HEADER_BYTES + (size_t)info.payload_bytes;
+    if (posix_memalign((void **)&blob, DRR_SLAB_ALIGNMENT, blob_bytes) != 0) return;
+    for (iu = 0; iu < info.u.count; ++iu)
+        for (iv = 0; iv < info.v.count; ++iv) {
+            float *out = (float *)(blob + DRR_SLAB_HEADER_BYTES) + ((size_t)iu * info.v.count + iv) * slice;
+            expect(drr_slab_render_slice(builder, &info, iu, iv, out, slice) == DRR_OK, "slab slice");
+        }
+    expect(drr_slab_checksum(blob + DRR_SLAB_HEADER_BYTES, (size_t)info.payload_bytes, &info.payload_checksum) ==
+               DRR_OK,
+           "payload checksum");
+    expect(drr_slab_write_header(&info, blob, DRR_SLAB_HEADER_BYTES) == DRR_OK, "slab header");
+
+    expect(drr_slab_load_begin(ctx, 0, blob_bytes) == DRR_OK, "load begin");
+    for (at = 0; at < blob_bytes; at += 1000)
+        expect(drr_slab_load_chunk(ctx, 0, blob + at, blob_bytes - at < 1000 ? blob_bytes - at : 1000) == DRR_OK,
+               "load chunk");
+    expect(drr_slab_load_end(ctx, 0) == DRR_OK, "load end");
+    free(blob); /* the context holds its own copy */
+    expect(drr_render(ctx, 0, DRR_METHOD_LIGHTFIELD, &identity, image, COLS * ROWS) == DRR_OK, "light-field render");
+    /* At the identity pose the central pixel's ray is a slab sample: the whole 24 mm of water. */
+    expect(fabs(image[2 * COLS + 2] - 0.02 * 24.0) < 1e-6, "light-field central pixel = mu_water * 24 mm");
+    identity.ty_mm = 500.0;
+    expect(drr_render(ctx, 0, DRR_METHOD_LIGHTFIELD, &identity, image, COLS * ROWS) == DRR_ERR_RANGE,
+           "pose outside the slab");
+    /* Along the beam (gantry 90: x) into the detector: rays may stay in the slab, but its
+     * whole-line integrals are no longer this pose's source-to-pixel DRR. */
+    identity.ty_mm = 0.0;
+    identity.tx_mm = -490.0;
+    expect(drr_render(ctx, 0, DRR_METHOD_LIGHTFIELD, &identity, image, COLS * ROWS) == DRR_ERR_RANGE,
+           "tissue across the detector plane");
 }
 
 int main(void) {
@@ -72,6 +118,28 @@ int main(void) {
     expect(strncmp(drr_status_string(DRR_ERR_UNSUPPORTED), "DRR_ERR_UNSUPPORTED", 19) == 0, "status name");
     expect(drr_version_number() == DRR_VERSION_NUMBER, "version");
     free(memory);
+
+    {
+        /* A host-side builder context and the controller's light-field-only context. */
+        drr_context *builder = NULL, *controller = NULL;
+        void *builder_memory, *controller_memory;
+        cfg.features = DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD;
+        bytes = drr_context_size(&cfg);
+        if (posix_memalign(&builder_memory, DRR_CONTEXT_ALIGNMENT, bytes) != 0) return 1;
+        expect(drr_context_init(builder_memory, bytes, &cfg, &builder) == DRR_OK, "builder init");
+        cfg.features = DRR_FEATURE_LIGHTFIELD;
+        cfg.slab_buffer_bytes = 1u << 22;
+        bytes = drr_context_size(&cfg);
+        if (posix_memalign(&controller_memory, DRR_CONTEXT_ALIGNMENT, bytes) != 0) return 1;
+        expect(drr_context_init(controller_memory, bytes, &cfg, &controller) == DRR_OK, "controller init");
+        expect(drr_set_volume(builder, &volume, isocenter) == DRR_OK && drr_set_view(builder, 0, &view) == DRR_OK &&
+                   drr_set_volume(controller, &volume, isocenter) == DRR_OK &&
+                   drr_set_view(controller, 0, &view) == DRR_OK,
+               "light-field contexts set up");
+        light_field_client(builder, controller, image);
+        free(builder_memory);
+        free(controller_memory);
+    }
     if (failures == 0) printf("C client: all checks passed\n");
     return failures == 0 ? 0 : 1;
 }

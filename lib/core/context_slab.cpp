@@ -200,6 +200,11 @@ Status Context::plan_lightfield(int view, const RayFan &fan, Slab *slab, Lightfi
     slab->type = slot.header.type;
     slab->scale = slot.header.scale;
     slab->samples = blob + slab_header_bytes;
+    // A slab sample is a whole-line integral: it is this pose's DRR only while the tissue lies
+    // between source and detector (as planning required for the search space).
+    double low[3], high[3];
+    box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
+    if (!box_between_source_and_detector(fan, vec(low), vec(high))) return Status::range;
     return plan_lightfield_image(*slab, fan, image);
 }
 

@@ -29,18 +29,19 @@ bool axis_covering(const Bounds &b, double reference, double step, SlabAxis *out
     return true;
 }
 
-// The volume box must lie beyond the source and before the detector plane of the posed view:
-// then a pixel's segment holds the whole chord of its line through the volume.
-bool volume_between(const RayFan &fan, const Vec3 &normal_ct, double source_to_detector, const Vec3 &low,
-                    const Vec3 &high) {
+}  // namespace
+
+bool box_between_source_and_detector(const RayFan &fan, const Vec3 &low, const Vec3 &high) {
+    Vec3 normal = fan.col_step.cross(fan.row_step).normalized();
+    const Vec3 to_detector = fan.first_pixel - fan.source;
+    if (normal.dot(to_detector) < 0.0) normal = -normal;
+    const double source_to_detector = normal.dot(to_detector);
     for (int corner = 0; corner < 8; ++corner) {
-        const double depth = normal_ct.dot(box_corner(low, high, corner) - fan.source);
+        const double depth = normal.dot(box_corner(low, high, corner) - fan.source);
         if (!(depth > 0.0 && depth < source_to_detector)) return false;
     }
     return true;
 }
-
-}  // namespace
 
 bool slab_ray_of_line(const SlabGeometry &g, const Vec3 &from, const Vec3 &to, SlabRay *out) {
     const Vec3 d = to - from;
@@ -107,7 +108,6 @@ Status plan_slab_geometry(const ViewDesc &view, const Vec3 &isocenter_ct, const 
 
     SlabGeometry g;
     slab_frame(view, isocenter_ct, &g);
-    const double source_to_detector = g.normal.dot(vec(view.detector_center_mm) - vec(view.source_mm));
 
     // The pixel (0, 0) ray of the identity pose anchors the image lattice.
     const Pose identity{0, 0, 0, 0, 0, 0};
@@ -129,9 +129,7 @@ Status plan_slab_geometry(const ViewDesc &view, const Vec3 &isocenter_ct, const 
                                     (shift & 1) ? search.hi[3] : search.lo[3], (shift & 2) ? search.hi[4] : search.lo[4],
                                     (shift & 4) ? search.hi[5] : search.lo[5]};
                     const RayFan fan = ray_fan_in_ct(view, pose, isocenter_ct);
-                    const Vec3 normal_ct = rotation_from_pose(pose).transpose() * g.normal;
-                    if (!volume_between(fan, normal_ct, source_to_detector, grid_low, grid_high))
-                        return Status::geometry;
+                    if (!box_between_source_and_detector(fan, grid_low, grid_high)) return Status::geometry;
                     for (const auto &c : corners) {
                         SlabRay r;
                         if (!slab_ray_of_line(g, fan.source, fan.pixel(c[0], c[1]), &r)) return Status::geometry;

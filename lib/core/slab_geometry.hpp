@@ -47,6 +47,11 @@ struct SlabGeometry {
     double samples() const { return double(u.count) * v.count * s.count * t.count; }
 };
 
+// Whether the box [low, high] lies wholly beyond the source and before the detector plane of
+// `fan`: then every pixel's source-to-pixel segment holds the whole chord of its line through
+// the box, which is what a slab sample integrates.
+bool box_between_source_and_detector(const RayFan &fan, const Vec3 &low, const Vec3 &high);
+
 // Where a line crosses the two planes, in slab coordinates (mm).
 struct SlabRay {
     double u, v, s, t;
