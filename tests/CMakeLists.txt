@@ -13,7 +13,7 @@ function(drr_add_test name)
 endfunction()
 
 drr_add_test(test_core SOURCES test_lightfield.cpp test_siddon.cpp test_siddon_packet.cpp test_trilinear.cpp LIBS drr_core)
-drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_slab_api.cpp LIBS drr::drr)
+drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_slab_format.cpp test_slab_render.cpp LIBS drr::drr)
 drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
 
 # A controller's view of drr.h, compiled as C99 (CMAKE_C_STANDARD 99, no extensions).
@@ -27,6 +27,9 @@ if(DRR_BUILD_HOST_TOOLS)
   target_compile_definitions(test_cli PRIVATE
     DRR_PHANTOM_EXE="$<TARGET_FILE:drr-phantom>"
     DRR_RENDER_EXE="$<TARGET_FILE:drr-render>"
-    DRR_BENCH_EXE="$<TARGET_FILE:drr-bench>")
-  add_dependencies(test_cli drr-phantom drr-render drr-bench)
+    DRR_BENCH_EXE="$<TARGET_FILE:drr-bench>"
+    DRR_SLAB_EXE="$<TARGET_FILE:drr-slab>"
+    DRR_SWEEP_EXE="$<TARGET_FILE:drr-sweep>"
+    DRR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(test_cli drr-phantom drr-render drr-bench drr-slab drr-sweep)
 endif()

@@ -1,12 +1,22 @@
 // The command-line tools end to end: a box phantom written by drr-phantom, rendered by
-// drr-render, its TIFF read back with libtiff and checked against the closed form.
+// drr-render, its TIFF read back with libtiff and checked against the closed form; the light-field
+// tools (drr-slab, drr-render --method lightfield, drr-sweep) on a small scene file.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -43,6 +53,9 @@ struct Workdir {
 const std::string phantom_tool = DRR_PHANTOM_EXE;
 const std::string render_tool = DRR_RENDER_EXE;
 const std::string bench_tool = DRR_BENCH_EXE;
+const std::string slab_tool = DRR_SLAB_EXE;
+const std::string sweep_tool = DRR_SWEEP_EXE;
+const std::string source_dir = DRR_SOURCE_DIR;
 
 }  // namespace
 
@@ -119,7 +132,7 @@ TEST_CASE("The tools refuse bad input with a message and a non-zero exit") {
 }
 
 TEST_CASE("Every tool answers --help") {
-    for (const std::string &tool : {phantom_tool, render_tool, bench_tool}) {
+    for (const std::string &tool : {phantom_tool, render_tool, bench_tool, slab_tool, sweep_tool}) {
         const Result help = run(tool + " --help");
         CHECK(help.exit_code == 0);
         CHECK(help.output.find("--") != std::string::npos);
@@ -133,4 +146,528 @@ TEST_CASE("drr-bench prints its table on a small case") {
     REQUIRE_MESSAGE(bench.exit_code == 0, bench.output);
     CHECK(bench.output.find("| siddon | 2 |") != std::string::npos);
     CHECK(bench.output.find("| trilinear | 1 |") != std::string::npos);
+}
+
+// --- The light-field tools ---
+
+namespace {
+
+bool mentions(const Result &result, const std::string &text) { return result.output.find(text) != std::string::npos; }
+
+std::string file_bytes(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    REQUIRE_MESSAGE(in.good(), path, ": cannot open");
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Byte-for-byte equality of two files (a bool, so that a failure does not print megabytes).
+bool same_file_bytes(const std::string &a, const std::string &b) { return file_bytes(a) == file_bytes(b); }
+
+void write_file(const std::string &path, const std::string &bytes) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+    out.close();
+    REQUIRE_MESSAGE(out.good(), path, ": cannot write");
+}
+
+// A copy of file `from` with bit 6 of byte `at` flipped.
+void write_flipped(const std::string &from, const std::string &to, std::uint64_t at) {
+    std::string bytes = file_bytes(from);
+    REQUIRE(at < bytes.size());
+    bytes[at] = char(bytes[at] ^ 0x40);
+    write_file(to, bytes);
+}
+
+// The groups of the first match of `pattern` in `text`; the test fails if there is none.
+std::vector<std::string> captures(const std::string &text, const std::string &pattern) {
+    std::smatch match;
+    const bool found = std::regex_search(text, match, std::regex(pattern));
+    REQUIRE_MESSAGE(found, "no match of ", pattern, " in:\n", text);
+    std::vector<std::string> groups;
+    for (std::size_t g = 1; g < match.size(); ++g) groups.push_back(match[g].str());
+    return groups;
+}
+
+std::uint64_t whole(const std::string &digits) { return std::stoull(digits); }
+
+std::vector<std::string> lines_of(const std::string &text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+std::vector<std::string> split_on(const std::string &text, char separator) {
+    std::vector<std::string> parts;
+    std::istringstream in(text);
+    for (std::string part; std::getline(in, part, separator);) parts.push_back(part);
+    return parts;
+}
+
+std::string trimmed(const std::string &text) {
+    const std::size_t first = text.find_first_not_of(' '), last = text.find_last_not_of(' ');
+    return first == std::string::npos ? std::string() : text.substr(first, last - first + 1);
+}
+
+using Pose = std::array<double, 6>;  // rx, ry, rz (degrees), tx, ty, tz (mm), as --pose takes it
+
+std::string pose_text(const Pose &pose) {
+    std::ostringstream out;
+    for (std::size_t k = 0; k < pose.size(); ++k) out << (k == 0 ? "" : ",") << pose[k];
+    return out.str();
+}
+
+double rmse(const std::vector<float> &a, const std::vector<float> &b) {
+    REQUIRE(a.size() == b.size());
+    double squared = 0.0;
+    for (std::size_t p = 0; p < a.size(); ++p) squared += (double(a[p]) - double(b[p])) * (double(a[p]) - double(b[p]));
+    return std::sqrt(squared / double(a.size()));
+}
+
+double range_of(const std::vector<float> &image) {
+    const auto [lo, hi] = std::minmax_element(image.begin(), image.end());
+    return double(*hi) - double(*lo);
+}
+
+// A gantry view of 64 x 48 pixels of 6.25 mm at `gantry_deg`.
+std::string gantry_view(int gantry_deg) {
+    return R"({"gantry_deg": )" + std::to_string(gantry_deg) +
+           R"(, "sad_mm": 1000, "sid_mm": 1500, "cols": 64, "rows": 48, "pixel_mm": 6.25})";
+}
+const std::string ap_view = gantry_view(0);
+
+// The light-field scene of these tests, in a work directory: a 64^3 torso phantom of 6 mm voxels
+// (drr-phantom writes it in some 40 ms; the built-in 256^3 phantom costs half a second per tool
+// run), one AP view of 64 x 48 pixels of 6.25 mm, the default search space (+-5 degrees, +-10 mm)
+// and a coarse u16 slab: 20 mm focal and 6 mm image sampling, 15 x 15 x 56 x 45 samples (1.1 MiB),
+// built in a tenth of a second. One thread: where other tests keep the cores busy, OpenMP's
+// spin-waiting makes each of a build's 225 parallel slice renders cost milliseconds (a case of
+// some 20 tool runs took 3 s under ctest -j2 with 2 threads); the thread count has its own case.
+struct LightFieldScene {
+    Workdir dir;
+    std::string scene;
+
+    LightFieldScene() {
+        const Result made = run(phantom_tool + " --kind torso --dims 64,64,64 --spacing 6,6,6 -o " + dir / "ct.mha");
+        REQUIRE_MESSAGE(made.exit_code == 0, made.output);
+        scene = write_scene("scene.json");
+    }
+
+    // A scene file in the work directory: `view`, and `slab_extra` added to the slab section. The
+    // CT's path is relative: a scene file's paths start in its own directory.
+    std::string write_scene(const std::string &name, const std::string &slab_extra = "",
+                            const std::string &view = ap_view) const {
+        write_file(dir / name, R"({"ct": {"file": "ct.mha"}, "views": [)" + view +
+                                   R"(], "slab": {"focal_mm": 20, "image_mm": 6, "value_type": "u16")" +
+                                   slab_extra + R"(}, "threads": 1})");
+        return dir / name;
+    }
+
+    // drr-slab on the scene with `options`, writing `name`: its path.
+    std::string build(const std::string &name, const std::string &options = "") const {
+        const Result built = run(slab_tool + " --scene " + scene + " " + options + " --out " + dir / name);
+        REQUIRE_MESSAGE(built.exit_code == 0, built.output);
+        REQUIRE(fs::exists(dir / name));
+        return dir / name;
+    }
+
+    // drr-render of scene file `scene_file` at `pose` with `options` into `name`.
+    Result render(const std::string &scene_file, const std::string &options, const Pose &pose,
+                  const std::string &name) const {
+        return run(render_tool + " --scene " + scene_file + " " + options + " --pose " + pose_text(pose) + " -o " +
+                   dir / name);
+    }
+
+    // The same, which must succeed: the image.
+    drr::io::Image image(const std::string &scene_file, const std::string &options, const Pose &pose) const {
+        const Result rendered = render(scene_file, options, pose, "image.tif");
+        REQUIRE_MESSAGE(rendered.exit_code == 0, rendered.output);
+        drr::io::Image image = drr::io::read_tiff_image(dir / "image.tif");
+        REQUIRE(image.cols == 64);
+        REQUIRE(image.rows == 48);
+        return image;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("drr-slab --plan prints the slab and context sizes, and --max-bytes below the slab exits 2") {
+    LightFieldScene lf;
+    const std::string plan_command = slab_tool + " --scene " + lf.scene + " --plan";
+    const Result plan = run(plan_command);
+    REQUIRE_MESSAGE(plan.exit_code == 0, plan.output);
+    const std::vector<std::string> slab = captures(
+        plan.output,
+        R"(view 0: slab (\d+) x (\d+) focal x (\d+) x (\d+) image samples \(20\.00 / 6\.00 mm\), u16: (\d+) bytes)");
+    const std::uint64_t samples = whole(slab[0]) * whole(slab[1]) * whole(slab[2]) * whole(slab[3]);
+    const std::uint64_t slab_bytes = whole(slab[4]);
+    CHECK(samples > 0);
+    CHECK(slab_bytes > 2 * samples);  // a header, then two bytes a sample
+    const std::vector<std::string> context = captures(
+        plan.output,
+        R"(controller context: (\d+) bytes with borrowed slabs, (\d+) bytes \([0-9.]+ MiB\) with slabs loaded)");
+    CHECK(whole(context[0]) > 0);
+    CHECK(whole(context[1]) >= whole(context[0]) + slab_bytes);  // room for the slab it loads
+    CHECK_FALSE(fs::exists(lf.dir / "slab-view0.slab"));           // --plan builds nothing
+
+    // The planned size is the file's.
+    CHECK(fs::file_size(lf.build("built.slab")) == slab_bytes);
+
+    // --max-bytes is the largest file allowed.
+    const Result over = run(plan_command + " --max-bytes " + std::to_string(slab_bytes - 1));
+    CHECK(over.exit_code == 2);
+    CHECK(mentions(over, "--max-bytes"));
+    const Result exact = run(plan_command + " --max-bytes " + std::to_string(slab_bytes));
+    CHECK_MESSAGE(exact.exit_code == 0, exact.output);
+    const Result large = run(plan_command + " --max-bytes 1GiB");
+    CHECK_MESSAGE(large.exit_code == 0, large.output);
+    // Building, too, stops before anything is written.
+    const Result refused = run(slab_tool + " --scene " + lf.scene + " --max-bytes 1MiB --out " + lf.dir / "big.slab");
+    CHECK(refused.exit_code == 2);
+    CHECK(mentions(refused, "--max-bytes"));
+    CHECK_FALSE(fs::exists(lf.dir / "big.slab"));
+    CHECK_FALSE(fs::exists(lf.dir / "big.slab.part"));
+    const Result nonsense = run(plan_command + " --max-bytes lots");
+    CHECK(nonsense.exit_code != 0);
+    CHECK(mentions(nonsense, "lots"));
+}
+
+TEST_CASE("drr-slab writes the same bytes for 1 and 2 threads, and merged shards give those bytes again") {
+    LightFieldScene lf;
+    const std::string one = lf.build("one.slab", "--threads 1");
+    const std::string two = lf.build("two.slab", "--threads 2");
+    CHECK(fs::file_size(one) > 1024);
+    CHECK(same_file_bytes(one, two));
+
+    std::vector<std::string> shards;
+    for (int k = 0; k < 3; ++k) {
+        const Result built = run(slab_tool + " --scene " + lf.scene + " --shard " + std::to_string(k) + "/3 --out " +
+                                 lf.dir / "sharded.slab");
+        REQUIRE_MESSAGE(built.exit_code == 0, built.output);
+        shards.push_back(lf.dir / ("sharded.slab.shard" + std::to_string(k) + "of3"));
+        REQUIRE(fs::exists(shards.back()));
+    }
+    CHECK_FALSE(fs::exists(lf.dir / "sharded.slab"));
+    // A shard is a slab file of its own, of float32 (the merge makes the u16 scale).
+    const Result shard_info = run(slab_tool + " --info " + shards[1]);
+    REQUIRE_MESSAGE(shard_info.exit_code == 0, shard_info.output);
+    CHECK(std::regex_search(shard_info.output, std::regex(R"(shard\s+1 of 3)")));
+    CHECK(std::regex_search(shard_info.output, std::regex(R"(value type\s+f32)")));
+
+    const std::string merge = slab_tool + " --scene " + lf.scene + " --merge --out ";
+    const auto merged = [&](const std::string &name, const std::vector<std::size_t> &which) {
+        std::string command = merge + lf.dir / name;
+        for (std::size_t k : which) command += " " + shards[k];
+        return run(command);
+    };
+    const Result in_order = merged("merged.slab", {0, 1, 2});
+    REQUIRE_MESSAGE(in_order.exit_code == 0, in_order.output);
+    CHECK(same_file_bytes(lf.dir / "merged.slab", one));
+    const Result out_of_order = merged("shuffled.slab", {2, 0, 1});
+    REQUIRE_MESSAGE(out_of_order.exit_code == 0, out_of_order.output);
+    CHECK(same_file_bytes(lf.dir / "shuffled.slab", one));
+
+    const Result missing = merged("missing.slab", {0, 2});
+    CHECK(missing.exit_code != 0);
+    CHECK_MESSAGE(mentions(missing, "2 of 3 shards"), missing.output);
+    CHECK_FALSE(fs::exists(lf.dir / "missing.slab"));
+    const Result twice = merged("twice.slab", {0, 1, 1, 2});
+    CHECK(twice.exit_code != 0);
+    CHECK_MESSAGE(mentions(twice, "shard 1 given twice"), twice.output);
+    CHECK_FALSE(fs::exists(lf.dir / "twice.slab"));
+    const Result whole_slab = run(merge + lf.dir / "mixed.slab" + " " + shards[0] + " " + one);
+    CHECK(whole_slab.exit_code != 0);
+    CHECK_MESSAGE(mentions(whole_slab, "a whole slab, not a shard"), whole_slab.output);
+    CHECK_FALSE(fs::exists(lf.dir / "mixed.slab"));
+}
+
+TEST_CASE("drr-slab --info prints the header, and names the status of a file that is no usable slab") {
+    LightFieldScene lf;
+    const Result plan = run(slab_tool + " --scene " + lf.scene + " --plan");
+    REQUIRE_MESSAGE(plan.exit_code == 0, plan.output);
+    const std::vector<std::string> counts =
+        captures(plan.output, R"(view 0: slab (\d+) x (\d+) focal x (\d+) x (\d+) image samples)");
+    const std::string slab = lf.build("view0.slab");
+
+    const Result info = run(slab_tool + " --info " + slab);
+    REQUIRE_MESSAGE(info.exit_code == 0, info.output);
+    CHECK(std::regex_search(info.output, std::regex(R"(value type\s+u16 \(scale)")));
+    CHECK(std::regex_search(info.output, std::regex(R"(shard\s+0 of 1\n)")));
+    CHECK(std::regex_search(info.output, std::regex(R"(sampling\s+focal plane 20\.0000 mm, image plane 6\.0000 mm)")));
+    // The sample counts are the plan's, the payload two bytes a sample, the file the size it is.
+    const char *const axes[] = {"u", "v", "s", "t"};
+    std::uint64_t samples = 1;
+    for (int a = 0; a < 4; ++a) {
+        CAPTURE(axes[a]);
+        const std::string pattern = std::string(axes[a]) + R"( axis\s+(\d+) samples from)";
+        CHECK(captures(info.output, pattern)[0] == counts[std::size_t(a)]);
+        samples *= whole(counts[std::size_t(a)]);
+    }
+    const std::vector<std::string> payload =
+        captures(info.output, R"(payload\s+(\d+) bytes \([0-9.]+ MiB\), (\d+) samples)");
+    CHECK(whole(payload[1]) == samples);
+    CHECK(whole(payload[0]) == 2 * samples);
+    const std::uint64_t file = whole(captures(info.output, R"(\nfile\s+(\d+) bytes)")[0]);
+    CHECK(file == fs::file_size(slab));
+    const std::uint64_t header = file - whole(payload[0]);
+
+    // A TIFF is no slab at all.
+    REQUIRE(lf.render(lf.scene, "--method siddon", Pose{}, "image.tif").exit_code == 0);
+    const Result tiff = run(slab_tool + " --info " + lf.dir / "image.tif");
+    CHECK(tiff.exit_code != 0);
+    CHECK_MESSAGE(mentions(tiff, "DRR_ERR_FORMAT"), tiff.output);
+    CHECK(mentions(tiff, "image.tif"));
+    // One header byte changed is corrupt.
+    write_flipped(slab, lf.dir / "header.slab", header / 3);
+    const Result corrupt = run(slab_tool + " --info " + lf.dir / "header.slab");
+    CHECK(corrupt.exit_code != 0);
+    CHECK_MESSAGE(mentions(corrupt, "DRR_ERR_CHECKSUM"), corrupt.output);
+    // A file cut inside the header is short.
+    write_file(lf.dir / "short.slab", file_bytes(slab).substr(0, std::size_t(header / 2)));
+    const Result cut = run(slab_tool + " --info " + lf.dir / "short.slab");
+    CHECK(cut.exit_code != 0);
+    CHECK_MESSAGE(mentions(cut, "DRR_ERR_TRUNCATED"), cut.output);
+}
+
+TEST_CASE("drr-render --method lightfield: close to Siddon in the search space, refusals named, loaded == borrowed") {
+    LightFieldScene lf;
+    const std::string slab_file = lf.build("view0.slab");
+    const std::string light_field = "--method lightfield --slab " + slab_file;
+    // Inside the search space (+-5 degrees, +-10 mm): a pose inside it and two of its corners.
+    const Pose poses[] = {{2, -1, 3, 4, -5, 6}, {-4, 3, -2, -8, 7, -9}, {5, 5, -5, 10, -10, 10}};
+    std::vector<float> borrowed;
+    for (const Pose &pose : poses) {
+        CAPTURE(pose_text(pose));
+        const std::vector<float> light = lf.image(lf.scene, light_field, pose).pixels;
+        const std::vector<float> exact = lf.image(lf.scene, "--method siddon", pose).pixels;
+        Pose moved = pose;
+        moved[3] += 6.0;  // the CT 6 mm along room x: its shadow one image sample (6 mm at the isocentre) over
+        const std::vector<float> one_sample_off = lf.image(lf.scene, "--method siddon", moved).pixels;
+        const double range = range_of(exact);
+        CHECK(range > 1.0);  // a real image: up to some 4 line-integral units through the torso
+        // The tolerance. A light-field pixel interpolates rays up to one sample apart (6 mm on the
+        // image plane, 20 mm on the focal plane); what varies within a sample is blurred, and at
+        // 6 mm the torso's edges (skin, ribs, lungs, spine) are not resolved. Linear interpolation
+        // across an unresolved step of height H, at a uniformly random fraction of a sample, has an
+        // RMS error of H / sqrt(6) = 0.41 H, where moving the step by a whole sample costs H; smooth
+        // parts cost less. So the light field's RMSE against Siddon must stay under half of what a
+        // one-sample misplacement of the CT costs in Siddon's own image (measured: 0.29 to 0.30 of
+        // it): a light field that maps rays a sample off (ratio about 1 or more) fails. And it
+        // must stay under 5 % of the image's range (measured 2.4 to 3.2 %; drr-sweep reports
+        // 3.2 % at this sampling). The u16 values add at most half a unit of max / 65535.
+        // The images are deterministic: the margins are for other compilers and CPUs, not noise.
+        const double error = rmse(light, exact), misplaced = rmse(one_sample_off, exact);
+        CHECK(misplaced > 0.05 * range);  // a one-sample shift is visible, so the bound means something
+        CHECK(error < 0.5 * misplaced);
+        CHECK(error < 0.05 * range);
+        if (borrowed.empty()) borrowed = light;
+    }
+
+    // Without --out the slab goes to the scene's slab.file, next to the scene file (not the working
+    // directory), and without --slab drr-render takes it from there.
+    const Result default_out = run(slab_tool + " --scene " + lf.scene);
+    REQUIRE_MESSAGE(default_out.exit_code == 0, default_out.output);
+    CHECK(same_file_bytes(lf.dir / "slab-view0.slab", slab_file));
+    const std::vector<float> from_scene = lf.image(lf.scene, "--method lightfield", poses[0]).pixels;
+    REQUIRE(from_scene.size() == borrowed.size());
+    CHECK(std::memcmp(from_scene.data(), borrowed.data(), borrowed.size() * sizeof(float)) == 0);
+
+    // "loaded": true copies the slab into the context in chunks: the same image, bit for bit.
+    const std::string loaded_scene = lf.write_scene("loaded.json", R"(, "loaded": true)");
+    const std::vector<float> loaded = lf.image(loaded_scene, light_field, poses[0]).pixels;
+    REQUIRE(loaded.size() == borrowed.size());
+    CHECK(std::memcmp(loaded.data(), borrowed.data(), loaded.size() * sizeof(float)) == 0);
+
+    // Far outside the search space the slab has no rays: the library's status, and no image.
+    const Result far = lf.render(lf.scene, light_field, Pose{0, 0, 0, 300, 0, 0}, "far.tif");
+    CHECK(far.exit_code != 0);
+    CHECK_MESSAGE(mentions(far, "DRR_ERR_RANGE"), far.output);
+    CHECK_FALSE(fs::exists(lf.dir / "far.tif"));
+    // Siddon renders that pose: the range is the slab's, not the scene's.
+    CHECK(lf.render(lf.scene, "--method siddon", Pose{0, 0, 0, 300, 0, 0}, "far.tif").exit_code == 0);
+
+    // One payload byte changed (the file's last), borrowed or loaded: the checksum says so.
+    write_flipped(slab_file, lf.dir / "corrupt.slab", fs::file_size(slab_file) - 1);
+    for (const std::string &scene_file : {lf.scene, loaded_scene}) {
+        CAPTURE(scene_file);
+        const Result corrupt =
+            lf.render(scene_file, "--method lightfield --slab " + lf.dir / "corrupt.slab", poses[0], "corrupt.tif");
+        CHECK(corrupt.exit_code != 0);
+        CHECK_MESSAGE(mentions(corrupt, "DRR_ERR_CHECKSUM"), corrupt.output);
+        CHECK_FALSE(fs::exists(lf.dir / "corrupt.tif"));
+    }
+
+    // A sound slab of another view (gantry 10 degrees here) is refused as made for another scene.
+    const std::string other_view = lf.write_scene("other.json", "", gantry_view(10));
+    const Result mismatch = lf.render(other_view, light_field, poses[0], "other.tif");
+    CHECK(mismatch.exit_code != 0);
+    CHECK_MESSAGE(mentions(mismatch, "DRR_ERR_MISMATCH"), mismatch.output);
+}
+
+TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key is refused, naming the key") {
+    LightFieldScene lf;
+    struct Bad {
+        std::string name, text, key;
+    };
+    const std::string good = file_bytes(lf.scene);
+    const auto edited = [&](const std::string &from, const std::string &to) {
+        std::string text = good;
+        const std::size_t at = text.find(from);
+        REQUIRE_MESSAGE(at != std::string::npos, from);
+        return text.replace(at, from.size(), to);
+    };
+    const Bad bad_scenes[] = {
+        {"unknown.json", edited(R"("threads": 1)", R"("threads": 1, "colour": "blue")"), "'colour'"},
+        {"misspelt.json", edited(R"("focal_mm": 20)", R"("focal": 20)"), "'focal'"},
+        {"type.json", edited(R"("value_type": "u16")", R"("value_type": "u8")"), "value_type"},
+        {"view.json", edited(R"(, "rows": 48)", ""), "'rows'"},
+    };
+    for (const Bad &bad : bad_scenes) {
+        CAPTURE(bad.name);
+        write_file(lf.dir / bad.name, bad.text);
+        // Every tool reads the scene the same way, before anything else.
+        for (const std::string &command :
+             {slab_tool + " --plan --scene " + lf.dir / bad.name,
+              render_tool + " --scene " + lf.dir / bad.name + " -o " + lf.dir / "x.tif",
+              sweep_tool + " --poses 1 --repeats 1 --scene " + lf.dir / bad.name}) {
+            CAPTURE(command);
+            const Result refused = run(command);
+            CHECK(refused.exit_code != 0);
+            CHECK_MESSAGE(mentions(refused, bad.key), refused.output);
+            CHECK_MESSAGE(mentions(refused, bad.name), refused.output);
+        }
+    }
+    CHECK(mentions(run(slab_tool + " --plan --scene " + lf.dir / "type.json"), "u8"));
+    CHECK_FALSE(fs::exists(lf.dir / "x.tif"));
+
+    // A scene file is the whole geometry: drr-render's command line does not mix it with one.
+    const std::string mixed_options[] = {"--gantry 90", "--size 8x8", "--ct " + lf.dir / "ct.mha"};
+    for (const std::string &option : mixed_options) {
+        CAPTURE(option);
+        const Result mixed = run(render_tool + " --scene " + lf.scene + " " + option + " -o " + lf.dir / "x.tif");
+        CHECK(mixed.exit_code != 0);
+        CHECK_MESSAGE(mentions(mixed, option.substr(0, option.find(' '))), mixed.output);
+        CHECK_MESSAGE(mentions(mixed, "excludes"), mixed.output);
+    }
+    CHECK_FALSE(fs::exists(lf.dir / "x.tif"));
+}
+
+TEST_CASE("drr-sweep writes a CSV, an SVG plot and a Markdown table with one row per method and value type") {
+    LightFieldScene lf;
+    const Result sweep = run(sweep_tool + " --scene " + lf.scene + " --samplings 20/6 --types f32,u16 --poses 2 " +
+                             "--repeats 1 --csv " + lf.dir / "sweep.csv" + " --svg " + lf.dir / "sweep.svg" +
+                             " --markdown " + lf.dir / "sweep.md");
+    REQUIRE_MESSAGE(sweep.exit_code == 0, sweep.output);
+    const std::vector<std::vector<std::string>> expected = {
+        {"siddon", "-"}, {"trilinear", "-"}, {"lightfield", "f32"}, {"lightfield", "u16"}};
+
+    // CSV: a header, then one row per method and value type, each with the header's columns.
+    const std::vector<std::string> csv = lines_of(file_bytes(lf.dir / "sweep.csv"));
+    REQUIRE(csv.size() == expected.size() + 1);
+    const std::vector<std::string> columns = split_on(csv[0], ',');
+    CHECK(csv[0].rfind("method,value_type,focal_mm,image_mm,", 0) == 0);
+    const auto column = [&](const std::string &name) {
+        const auto at = std::find(columns.begin(), columns.end(), name);
+        REQUIRE_MESSAGE(at != columns.end(), name, " not in ", csv[0]);
+        return std::size_t(at - columns.begin());
+    };
+    const std::size_t relative = column("relative_rmse");
+    for (std::size_t r = 0; r < expected.size(); ++r) {
+        CAPTURE(csv[r + 1]);
+        const std::vector<std::string> cells = split_on(csv[r + 1], ',');
+        REQUIRE(cells.size() == columns.size());
+        CHECK(cells[0] == expected[r][0]);
+        CHECK(cells[1] == expected[r][1]);
+        const double error = std::stod(cells[relative]);
+        if (expected[r][0] == "siddon") {
+            CHECK(error == 0.0);  // the reference
+        } else {
+            // Against Siddon at poses in the search space; the light field at this coarse sampling
+            // (measured 3.2 %) as trilinear (2.1 %): well under a tenth of the image's range.
+            CHECK(error > 0.0);
+            CHECK(error < 0.1);
+        }
+        if (expected[r][0] == "lightfield") {
+            CHECK(cells[column("focal_mm")] == "20");
+            CHECK(cells[column("image_mm")] == "6");
+        }
+    }
+
+    // SVG: a whole document.
+    const std::string svg = file_bytes(lf.dir / "sweep.svg");
+    CHECK((svg.rfind("<?xml", 0) == 0 || svg.rfind("<svg", 0) == 0));
+    CHECK(svg.find("</svg>") != std::string::npos);
+
+    // Markdown: a table (header, separator, rows) with the CSV's rows, as drr-sweep printed it.
+    const std::string markdown = file_bytes(lf.dir / "sweep.md");
+    std::vector<std::vector<std::string>> rows;
+    bool header = false, separator = false;
+    for (const std::string &line : lines_of(markdown)) {
+        if (line.rfind("| method |", 0) == 0) {
+            header = true;
+        } else if (line.rfind("|---", 0) == 0) {
+            separator = header;
+        } else if (line.rfind("| ", 0) == 0) {
+            CHECK(separator);
+            const std::vector<std::string> cells = split_on(line, '|');  // "", method, type, ...
+            REQUIRE(cells.size() > 3);
+            rows.push_back({trimmed(cells[1]), trimmed(cells[2])});
+            if (rows.back()[0] == "lightfield") CHECK(trimmed(cells[3]) == "20 / 6");
+        }
+    }
+    CHECK(header);
+    CHECK(rows == expected);
+    CHECK_MESSAGE(mentions(sweep, markdown), "stdout has not the Markdown file's table");
+}
+
+TEST_CASE("The shipped default scene file describes the built-in default scene") {
+    const Result builtin = run(slab_tool + " --plan");
+    const Result shipped = run(slab_tool + " --plan --scene " + source_dir + "/host_tools/scenes/default.json");
+    REQUIRE_MESSAGE(builtin.exit_code == 0, builtin.output);
+    REQUIRE_MESSAGE(shipped.exit_code == 0, shipped.output);
+    CHECK(mentions(builtin, "view 0: slab"));
+    CHECK(builtin.output == shipped.output);
+}
+
+// Known defects, kept as tests that may fail (see the report of the change that added them).
+
+// drr-slab --out without {view} on a scene of two views writes both slabs to the one path: view 1's
+// silently replaces view 0's (both "wrote PATH", exit 0). Expected: a refusal naming {view}.
+TEST_CASE("drr-slab refuses an --out path without {view} for a scene of several views" * doctest::may_fail()) {
+    LightFieldScene lf;
+    const std::string two_views = lf.write_scene("two.json", "", ap_view + ", " + gantry_view(90));
+    const Result built = run(slab_tool + " --scene " + two_views + " --out " + lf.dir / "one.slab");
+    CHECK_MESSAGE(built.exit_code != 0, built.output);
+    CHECK_MESSAGE(mentions(built, "{view}"), built.output);
+}
+
+// README: "drr-slab --merge --out OUT SHARDS... joins them into the same bytes a single build
+// writes". Shards hold float32 and do not record the scene's value type; the merge takes it from
+// --scene, and without one from the default scene (u16), so the shards of an f32 scene merge into
+// a u16 slab without a word. Expected: the bytes of the direct build, or a refusal.
+TEST_CASE("drr-slab --merge without --scene gives the direct build's bytes or refuses" * doctest::may_fail()) {
+    LightFieldScene lf;
+    std::string text = file_bytes(lf.scene);
+    const std::size_t at = text.find(R"("value_type": "u16")");
+    REQUIRE(at != std::string::npos);
+    const std::string f32_scene = lf.dir / "f32.json";
+    write_file(f32_scene, text.replace(at, 19, R"("value_type": "f32")"));
+    const Result direct = run(slab_tool + " --scene " + f32_scene + " --out " + lf.dir / "direct.slab");
+    REQUIRE_MESSAGE(direct.exit_code == 0, direct.output);
+    for (int k = 0; k < 2; ++k)
+        REQUIRE(run(slab_tool + " --scene " + f32_scene + " --shard " + std::to_string(k) + "/2 --out " +
+                    lf.dir / "part.slab")
+                    .exit_code == 0);
+    const Result merged = run(slab_tool + " --merge --out " + lf.dir / "merged.slab" + " " +
+                              lf.dir / "part.slab.shard0of2" + " " + lf.dir / "part.slab.shard1of2");
+    if (merged.exit_code == 0)
+        CHECK_MESSAGE(same_file_bytes(lf.dir / "merged.slab", lf.dir / "direct.slab"), merged.output);
+}
+
+// drr-slab takes shard files (positional arguments) without --merge and ignores them: a build
+// with a stray file name on its command line succeeds. Expected: a refusal.
+TEST_CASE("drr-slab refuses file arguments without --merge" * doctest::may_fail()) {
+    LightFieldScene lf;
+    const Result stray = run(slab_tool + " --scene " + lf.scene + " --plan " + lf.dir / "stray.slab");
+    CHECK_MESSAGE(stray.exit_code != 0, stray.output);
 }

@@ -1,0 +1,302 @@
+// Slab headers and refusals through drr.h alone: the header round trip (every field back as
+// written, same bytes again), each bad header, blob or attach with its own status (leaving the
+// context and the slab attached before alone), the header-size byte, and the refusals of slice
+// building and planning, each leaving its output alone.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <utility>
+#include <vector>
+
+#include "slab_support.hpp"
+
+using namespace drr::test;
+using namespace drr::test::lightfield;
+
+namespace {
+
+// An attach that must be refused with `expected`: the context stays byte for byte as it was, so
+// the slab attached before still renders `image` at `pose`.
+void expect_attach_refused(Scene &scene, const void *blob, std::size_t bytes, drr_status expected,
+                           const drr_pose &pose, const std::vector<float> &image, const char *what) {
+    const std::vector<unsigned char> before = scene.mem.snapshot();
+    const drr_status got = drr_attach_slab(scene.ctx(), 0, blob, bytes);
+    CHECK_MESSAGE(got == expected, what, ": got ", drr_status_string(got));
+    CHECK_MESSAGE(scene.mem.snapshot() == before, what, ": context changed");
+    CHECK_MESSAGE(same_floats(scene.render(DRR_METHOD_LIGHTFIELD, pose), image), what, ": earlier slab lost");
+}
+
+void expect_attach_refused(Scene &scene, const Blob &blob, drr_status expected, const drr_pose &pose,
+                           const std::vector<float> &image, const char *what) {
+    expect_attach_refused(scene, blob.data(), blob.size(), expected, pose, image, what);
+}
+
+// The slab of a scene that differs from the default one in `change`.
+template <typename Change>
+Slab slab_of_other_scene(Change change) {
+    Setup setup;
+    change(setup);
+    Scene other(setup);
+    return build_slab(other);
+}
+
+}  // namespace
+
+TEST_CASE("Slab header: drr_slab_read_header gives back what drr_slab_write_header was given") {
+    Scene scene;
+    const Slab slab = build_slab(scene);
+    const drr_slab_info &info = slab.info;
+
+    // The plan: what it was built for, planes as drr.h describes them, a payload of float32.
+    uint64_t fingerprint = 0;
+    REQUIRE(drr_ct_fingerprint(scene.ctx(), &fingerprint) == DRR_OK);
+    CHECK(info.version == DRR_SLAB_FORMAT_VERSION);
+    CHECK(info.value_type == DRR_SLAB_F32);
+    CHECK(info.scale == 1.0);
+    CHECK(same_bits(info.search, search_space));
+    CHECK(info.focal_mm == focal_mm);
+    CHECK(info.image_mm == image_mm);
+    CHECK(same_view(info.view, scene.view));
+    CHECK(same_bits(info.isocenter_ct_mm, scene.setup.isocenter));
+    CHECK(info.ct_fingerprint == fingerprint);
+    CHECK(same_bits(info.axis_u, scene.view.detector_u));
+    CHECK(same_bits(info.axis_v, scene.view.detector_v));
+    CHECK(dot(vec(info.normal), vec(scene.view.detector_center_mm) - vec(scene.view.source_mm)) > 0.0);
+    CHECK(std::abs(dot(vec(info.normal), vec(info.axis_u))) < 1e-12);
+    CHECK(std::abs(dot(vec(info.normal), vec(info.axis_v))) < 1e-12);
+    // At the identity pose x_ct = x_room + isocentre: the source and the isocentre in the CT frame.
+    for (int a = 0; a < 3; ++a) {
+        CHECK(info.focal_origin_mm[a] == scene.view.source_mm[a] + scene.setup.isocenter[a]);
+        CHECK(info.image_origin_mm[a] == scene.setup.isocenter[a]);
+    }
+    CHECK(info.payload_bytes == slab_samples(info) * sizeof(float));
+    CHECK(info.shard_index == 0);
+    CHECK(info.shard_count == 1);
+    uint64_t sum = 0;
+    REQUIRE(drr_slab_checksum(slab.samples(), info.payload_bytes, &sum) == DRR_OK);
+    CHECK(info.payload_checksum == sum);
+    CHECK(sum != 0);
+
+    drr_slab_info read;
+    REQUIRE(drr_slab_read_header(slab.blob.data(), DRR_SLAB_HEADER_BYTES, &read) == DRR_OK);
+    check_same_info(read, info);
+    // Writing what was read gives the same bytes: nothing is lost or normalised on the way.
+    std::vector<unsigned char> again(DRR_SLAB_HEADER_BYTES);
+    REQUIRE(drr_slab_write_header(&read, again.data(), again.size()) == DRR_OK);
+    CHECK(std::memcmp(again.data(), slab.blob.data(), DRR_SLAB_HEADER_BYTES) == 0);
+
+    SUBCASE("reading refuses a short, foreign, newer or corrupt header, and leaves *out alone") {
+        const auto refused = [&](const unsigned char *bytes, std::size_t size, drr_status expected, const char *what) {
+            drr_slab_info out;
+            std::memset(&out, 0xa5, sizeof out);
+            drr_slab_info before;
+            std::memcpy(&before, &out, sizeof out);
+            const drr_status got = drr_slab_read_header(bytes, size, &out);
+            CHECK_MESSAGE(got == expected, what, ": got ", drr_status_string(got));
+            CHECK_MESSAGE(std::memcmp(&out, &before, sizeof out) == 0, what, ": *out written");
+        };
+        std::vector<unsigned char> header(slab.blob.data(), slab.blob.data() + DRR_SLAB_HEADER_BYTES);
+        refused(header.data(), DRR_SLAB_HEADER_BYTES - 1, DRR_ERR_TRUNCATED, "short");
+        std::vector<unsigned char> bad = header;
+        bad[0] ^= 0x01;
+        refused(bad.data(), bad.size(), DRR_ERR_FORMAT, "magic");
+        bad = header;
+        bad[8] = uint8_t(DRR_SLAB_FORMAT_VERSION + 1);
+        refused(bad.data(), bad.size(), DRR_ERR_VERSION, "version");
+        bad = header;
+        bad[300] ^= 0x10;
+        refused(bad.data(), bad.size(), DRR_ERR_CHECKSUM, "header byte");
+        // No alignment is needed to read a header.
+        std::vector<unsigned char> shifted(DRR_SLAB_HEADER_BYTES + 1);
+        std::memcpy(shifted.data() + 1, header.data(), DRR_SLAB_HEADER_BYTES);
+        drr_slab_info out;
+        CHECK(drr_slab_read_header(shifted.data() + 1, DRR_SLAB_HEADER_BYTES, &out) == DRR_OK);
+    }
+    SUBCASE("writing refuses an inconsistent header or a short buffer, and leaves the buffer alone") {
+        std::vector<unsigned char> out(DRR_SLAB_HEADER_BYTES, 0x5a);
+        const std::vector<unsigned char> before = out;
+        drr_slab_info bad = info;
+        bad.payload_bytes += 4;
+        CHECK(drr_slab_write_header(&bad, out.data(), out.size()) == DRR_ERR_FORMAT);
+        bad = info;
+        bad.normal[0] += 0.5;  // not unit
+        CHECK(drr_slab_write_header(&bad, out.data(), out.size()) == DRR_ERR_FORMAT);
+        CHECK(drr_slab_write_header(&info, out.data(), out.size() - 1) == DRR_ERR_MEMORY);
+        CHECK(out == before);
+    }
+}
+
+TEST_CASE("Attach: each bad slab has its own status, and the slab attached before stays") {
+    Scene scene;
+    const Slab good = build_slab(scene);
+    REQUIRE(drr_attach_slab(scene.ctx(), 0, good.blob.data(), good.blob.size()) == DRR_OK);
+    const drr_pose &pose = inside_poses[0];
+    const std::vector<float> image = scene.render(DRR_METHOD_LIGHTFIELD, pose);
+    const Blob &blob = good.blob;
+
+    // Arguments.
+    expect_attach_refused(scene, nullptr, blob.size(), DRR_ERR_ARGUMENT, pose, image, "NULL slab");
+    CHECK(drr_attach_slab(scene.ctx(), 1, blob.data(), blob.size()) == DRR_ERR_CAPACITY);
+    CHECK(drr_attach_slab(scene.ctx(), -1, blob.data(), blob.size()) == DRR_ERR_ARGUMENT);
+
+    // Short or corrupt blobs.
+    expect_attach_refused(scene, blob.data(), DRR_SLAB_HEADER_BYTES - 1, DRR_ERR_TRUNCATED, pose, image,
+                          "shorter than a header");
+    expect_attach_refused(scene, blob.data(), 0, DRR_ERR_TRUNCATED, pose, image, "no bytes");
+    expect_attach_refused(scene, blob.data(), blob.size() - 1, DRR_ERR_TRUNCATED, pose, image, "payload cut short");
+    expect_attach_refused(scene, blob.data(), DRR_SLAB_HEADER_BYTES, DRR_ERR_TRUNCATED, pose, image,
+                          "header alone");
+    expect_attach_refused(scene, with_byte_flipped(blob, 0), DRR_ERR_FORMAT, pose, image, "magic");
+    expect_attach_refused(scene, with_byte_flipped(blob, 7), DRR_ERR_FORMAT, pose, image, "magic, last byte");
+    Blob newer = blob;
+    const uint32_t version = DRR_SLAB_FORMAT_VERSION + 1;
+    for (int i = 0; i < 4; ++i) newer.data()[8 + i] = uint8_t(version >> (8 * i));  // little-endian
+    expect_attach_refused(scene, newer, DRR_ERR_VERSION, pose, image, "format version");
+    Blob oldest = blob;
+    std::memset(oldest.data() + 8, 0, 4);
+    expect_attach_refused(scene, oldest, DRR_ERR_VERSION, pose, image, "format version 0");
+    // Any other header byte, up to and into the checksum itself; bytes past the fields too.
+    for (std::size_t at : {std::size_t(16), std::size_t(333), std::size_t(900),
+                           std::size_t(DRR_SLAB_HEADER_BYTES - 9), std::size_t(DRR_SLAB_HEADER_BYTES - 8),
+                           std::size_t(DRR_SLAB_HEADER_BYTES - 1)}) {
+        CAPTURE(at);
+        expect_attach_refused(scene, with_byte_flipped(blob, at), DRR_ERR_CHECKSUM, pose, image, "header byte");
+    }
+    for (std::size_t at : {std::size_t(DRR_SLAB_HEADER_BYTES), DRR_SLAB_HEADER_BYTES + good.info.payload_bytes / 2,
+                           blob.size() - 1}) {
+        CAPTURE(at);
+        expect_attach_refused(scene, with_byte_flipped(blob, at), DRR_ERR_CHECKSUM, pose, image, "payload byte");
+    }
+    // A whole slab at an address off DRR_SLAB_ALIGNMENT.
+    Blob room(blob.size() + DRR_SLAB_ALIGNMENT);
+    for (std::size_t offset : {std::size_t(1), std::size_t(4), std::size_t(DRR_SLAB_ALIGNMENT / 2)}) {
+        CAPTURE(offset);
+        std::memcpy(room.data() + offset, blob.data(), blob.size());
+        expect_attach_refused(scene, room.data() + offset, blob.size(), DRR_ERR_ALIGNMENT, pose, image,
+                              "misaligned");
+    }
+
+    // Valid slabs made for another scene.
+    expect_attach_refused(scene, slab_of_other_scene([](Setup &s) { s.other_ct = true; }).blob, DRR_ERR_MISMATCH,
+                          pose, image, "another CT");
+    expect_attach_refused(scene, slab_of_other_scene([](Setup &s) { s.gantry_deg = 10.0; }).blob, DRR_ERR_MISMATCH,
+                          pose, image, "another gantry angle");
+    expect_attach_refused(scene, slab_of_other_scene([](Setup &s) { s.cols = detector_cols + 2; }).blob,
+                          DRR_ERR_MISMATCH, pose, image, "another detector");
+    expect_attach_refused(scene, slab_of_other_scene([](Setup &s) { s.isocenter[0] = 1.0; }).blob,
+                          DRR_ERR_MISMATCH, pose, image, "another isocentre");
+
+    // Headers rewritten with a valid checksum: consistent by themselves, not this view's planes.
+    const auto refused_rewrite = [&](auto change, const char *what) {
+        const Slab bad = rewritten(good, change);
+        drr_slab_info read;
+        REQUIRE(drr_slab_read_header(bad.blob.data(), bad.blob.size(), &read) == DRR_OK);
+        expect_attach_refused(scene, bad.blob, DRR_ERR_MISMATCH, pose, image, what);
+    };
+    refused_rewrite(
+        [](drr_slab_info &i) {
+            for (double &x : i.normal) x = -x;
+        },
+        "reversed normal");
+    refused_rewrite([](drr_slab_info &i) { std::swap(i.axis_u, i.axis_v); }, "swapped plane axes");
+    refused_rewrite([](drr_slab_info &i) { i.focal_origin_mm[0] += 0.5; }, "focal plane moved");
+    refused_rewrite([](drr_slab_info &i) { i.image_origin_mm[2] += 0.5; }, "image plane moved");
+    refused_rewrite([](drr_slab_info &i) { i.view.pixel_mm[1] *= 1.01; }, "view of other pixels");
+    refused_rewrite([](drr_slab_info &i) { i.isocenter_ct_mm[1] += 0.01; }, "other isocentre");
+    refused_rewrite([](drr_slab_info &i) { i.ct_fingerprint ^= 1; }, "other fingerprint");
+
+    // A shard is a valid slab file, but only whole slabs attach.
+    for (int shard = 0; shard < 2; ++shard) {
+        CAPTURE(shard);
+        const uint64_t slices = uint64_t(good.info.u.count) * uint64_t(good.info.v.count);
+        const uint64_t first = slices * uint64_t(shard) / 2, end = slices * uint64_t(shard + 1) / 2;
+        drr_slab_info info = good.info;
+        info.shard_index = shard;
+        info.shard_count = 2;
+        info.payload_bytes = (end - first) * slice_samples(info) * sizeof(float);
+        const Slab part = make_slab(info, good.samples() + first * slice_samples(info), info.payload_bytes);
+        drr_slab_info read;
+        REQUIRE(drr_slab_read_header(part.blob.data(), part.blob.size(), &read) == DRR_OK);
+        CHECK(read.shard_count == 2);
+        expect_attach_refused(scene, part.blob, DRR_ERR_FORMAT, pose, image, "shard");
+    }
+
+    // And after all that the good slab attaches again.
+    CHECK(drr_attach_slab(scene.ctx(), 0, blob.data(), blob.size()) == DRR_OK);
+    CHECK(same_floats(scene.render(DRR_METHOD_LIGHTFIELD, pose), image));
+}
+
+TEST_CASE("Slice building: refusals leave the slice alone") {
+    Scene scene;
+    const drr_slab_info info = scene.plan();
+    std::vector<float> slice(slice_samples(info), sentinel);
+    const auto untouched = [&] {
+        return std::all_of(slice.begin(), slice.end(), [](float x) { return x == sentinel; });
+    };
+    CHECK(drr_slab_render_slice(scene.ctx(), &info, info.u.count, 0, slice.data(), slice.size()) == DRR_ERR_ARGUMENT);
+    CHECK(drr_slab_render_slice(scene.ctx(), &info, 0, -1, slice.data(), slice.size()) == DRR_ERR_ARGUMENT);
+    CHECK(drr_slab_render_slice(scene.ctx(), &info, 0, 0, slice.data(), slice.size() - 1) == DRR_ERR_MEMORY);
+    CHECK(drr_slab_render_slice(scene.ctx(), &info, 0, 0, nullptr, slice.size()) == DRR_ERR_ARGUMENT);
+    Setup other;
+    other.other_ct = true;
+    Scene other_ct(other);
+    CHECK(drr_slab_render_slice(other_ct.ctx(), &info, 0, 0, slice.data(), slice.size()) == DRR_ERR_MISMATCH);
+    drr_slab_info bad = info;
+    bad.payload_bytes += 4;
+    CHECK(drr_slab_render_slice(scene.ctx(), &bad, 0, 0, slice.data(), slice.size()) == DRR_ERR_FORMAT);
+    CHECK(untouched());
+    CHECK(drr_slab_render_slice(scene.ctx(), &info, info.u.count - 1, info.v.count - 1, slice.data(), slice.size()) ==
+          DRR_OK);
+    CHECK_FALSE(untouched());
+}
+
+TEST_CASE("Slab planning: refusals leave the output alone") {
+    Scene scene;
+    drr_slab_info out;
+    std::memset(&out, 0x5a, sizeof out);
+    drr_slab_info before;
+    std::memcpy(&before, &out, sizeof out);
+    const auto plan = [&](const drr_search_space &search, double focal, double image, int32_t type, int view = 0) {
+        return drr_slab_plan(scene.ctx(), view, &search, focal, image, type, &out);
+    };
+    drr_search_space reversed = search_space;
+    std::swap(reversed.lo[4], reversed.hi[4]);
+    CHECK(plan(reversed, focal_mm, image_mm, DRR_SLAB_F32) == DRR_ERR_ARGUMENT);
+    CHECK(plan(search_space, 0.0, image_mm, DRR_SLAB_F32) == DRR_ERR_ARGUMENT);
+    CHECK(plan(search_space, focal_mm, -image_mm, DRR_SLAB_F32) == DRR_ERR_ARGUMENT);
+    CHECK(plan(search_space, focal_mm, 1e-6, DRR_SLAB_F32) == DRR_ERR_ARGUMENT);  // too many samples
+    CHECK(plan(search_space, focal_mm, image_mm, 0) == DRR_ERR_ARGUMENT);
+    CHECK(plan(search_space, focal_mm, image_mm, DRR_SLAB_U16 + 1) == DRR_ERR_ARGUMENT);
+    CHECK(plan(search_space, focal_mm, image_mm, DRR_SLAB_F32, 1) == DRR_ERR_CAPACITY);
+    CHECK(plan(search_space, focal_mm, image_mm, DRR_SLAB_F32, -1) == DRR_ERR_ARGUMENT);
+    // Moving the CT 290 mm towards a source 300 mm from the isocentre puts it past the source.
+    drr_search_space towards_source = search_space;
+    towards_source.hi[5] = sad_mm - 10.0;
+    CHECK(plan(towards_source, focal_mm, image_mm, DRR_SLAB_F32) == DRR_ERR_GEOMETRY);
+    CHECK(std::memcmp(&out, &before, sizeof out) == 0);
+    CHECK(drr_slab_plan(scene.ctx(), 0, nullptr, focal_mm, image_mm, DRR_SLAB_F32, &out) == DRR_ERR_ARGUMENT);
+    CHECK(drr_slab_plan(scene.ctx(), 0, &search_space, focal_mm, image_mm, DRR_SLAB_F32, nullptr) == DRR_ERR_ARGUMENT);
+
+    uint64_t sum = 0;
+    CHECK(drr_slab_checksum(nullptr, 0, &sum) == DRR_OK);
+    CHECK(drr_slab_checksum(nullptr, 1, &sum) == DRR_ERR_ARGUMENT);
+    CHECK(drr_slab_checksum(&out, sizeof out, nullptr) == DRR_ERR_ARGUMENT);
+}
+
+// The header-size field (bytes 12..15) is checked after the header checksum, so a corrupt
+// byte there reads as corrupt, as anywhere else in the header (it once read as "not a slab").
+TEST_CASE("A corrupt byte in the header-size field is a checksum error, as in the rest of the header") {
+    Scene scene;
+    const Slab slab = build_slab(scene);
+    for (std::size_t at = 12; at < 16; ++at) {
+        CAPTURE(at);
+        const Blob bad = with_byte_flipped(slab.blob, at);
+        drr_slab_info info;
+        CHECK(drr_slab_read_header(bad.data(), bad.size(), &info) == DRR_ERR_CHECKSUM);
+        CHECK(drr_attach_slab(scene.ctx(), 0, bad.data(), bad.size()) == DRR_ERR_CHECKSUM);
+    }
+}
