@@ -103,8 +103,8 @@ int build(const Options &o, const Scene &scene) {
             write_slab_file(path, info, payload.data());
             std::printf("wrote %s\n", path.c_str());
         } else {
-            // Shards hold float32: the U16 scale needs the whole slab, which the merge sees.
-            info.value_type = DRR_SLAB_F32;
+            // Shards hold float32 (the U16 scale needs the whole slab, which the merge sees) and
+            // name the whole slab's value type, so that the merge needs nothing but them.
             info.scale = 1.0;
             info.shard_index = shard_index;
             info.shard_count = shard_count;
@@ -126,7 +126,7 @@ bool same_slab(drr_slab_info a, drr_slab_info b) {
     return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
-int merge(const Options &o, const Scene &scene) {
+int merge(const Options &o) {
     if (o.shard_files.empty()) throw std::invalid_argument("--merge needs the shard files");
     if (o.out.empty()) throw std::invalid_argument("--merge needs --out, the merged slab's path");
     std::map<int, std::pair<drr_slab_info, std::string>> shards;
@@ -157,7 +157,6 @@ int merge(const Options &o, const Scene &scene) {
     drr_slab_info whole = shards.begin()->second.first;
     whole.shard_index = 0;
     whole.shard_count = 1;
-    whole.value_type = scene.slab.value_type;
     const std::vector<unsigned char> payload = encode_payload(samples, &whole);
     write_slab_file(o.out, whole, payload.data());
     std::printf("merged %d shards into %s (%s, %.1f MiB)\n", count, o.out.c_str(),
@@ -170,10 +169,17 @@ int run(const Options &o) {
         std::fputs(describe_slab(read_slab_header_file(o.info)).c_str(), stdout);
         return 0;
     }
+    if (o.merge) return merge(o);
+    if (!o.shard_files.empty())
+        throw std::invalid_argument("file arguments (" + o.shard_files.front() + ") go with --merge only");
     const Scene scene = o.scene.empty() ? default_scene() : load_scene(o.scene);
     if (!(scene.features & DRR_FEATURE_LIGHTFIELD))
         std::fprintf(stderr, "drr-slab: note: the scene's methods do not list lightfield\n");
-    return o.merge ? merge(o, scene) : build(o, scene);
+    const std::string pattern = o.out.empty() ? scene.slab.file : o.out;
+    if (scene.views.size() > 1 && pattern.find("{view}") == std::string::npos)
+        throw std::invalid_argument("slab path " + pattern + " has no {view}: the scene's " +
+                                    std::to_string(scene.views.size()) + " views would overwrite each other");
+    return build(o, scene);
 }
 
 }  // namespace
@@ -191,7 +197,7 @@ int main(int argc, char **argv) {
     app.add_option("--shard", o.shard, "K/N: build only shard K of N (slices split evenly), as OUT.shardKofN");
     app.add_flag("--plan", o.plan_only, "print the planned slab and context sizes, build nothing");
     app.add_option("--info", o.info, "print the header of this slab file and exit")->check(CLI::ExistingFile);
-    app.add_flag("--merge", o.merge, "merge the shard files given after the options into --out");
+    app.add_flag("--merge", o.merge, "merge the shard files given after the options into --out (the scene is in them)");
     app.add_option("shards", o.shard_files, "shard files, with --merge");
     CLI11_PARSE(app, argc, argv);
     try {

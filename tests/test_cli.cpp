@@ -348,11 +348,11 @@ TEST_CASE("drr-slab writes the same bytes for 1 and 2 threads, and merged shards
         REQUIRE(fs::exists(shards.back()));
     }
     CHECK_FALSE(fs::exists(lf.dir / "sharded.slab"));
-    // A shard is a slab file of its own, of float32 (the merge makes the u16 scale).
+    // A shard is a slab file of its own, of float32 samples (the merge makes the u16 scale).
     const Result shard_info = run(slab_tool + " --info " + shards[1]);
     REQUIRE_MESSAGE(shard_info.exit_code == 0, shard_info.output);
     CHECK(std::regex_search(shard_info.output, std::regex(R"(shard\s+1 of 3)")));
-    CHECK(std::regex_search(shard_info.output, std::regex(R"(value type\s+f32)")));
+    CHECK(std::regex_search(shard_info.output, std::regex(R"(value type\s+u16 .*this shard holds float32)")));
 
     const std::string merge = slab_tool + " --scene " + lf.scene + " --merge --out ";
     const auto merged = [&](const std::string &name, const std::vector<std::size_t> &which) {
@@ -629,11 +629,8 @@ TEST_CASE("The shipped default scene file describes the built-in default scene")
     CHECK(builtin.output == shipped.output);
 }
 
-// Known defects, kept as tests that may fail (see the report of the change that added them).
-
-// drr-slab --out without {view} on a scene of two views writes both slabs to the one path: view 1's
-// silently replaces view 0's (both "wrote PATH", exit 0). Expected: a refusal naming {view}.
-TEST_CASE("drr-slab refuses an --out path without {view} for a scene of several views" * doctest::may_fail()) {
+// A path without {view} on a scene of several views would let view 1's slab replace view 0's.
+TEST_CASE("drr-slab refuses an --out path without {view} for a scene of several views") {
     LightFieldScene lf;
     const std::string two_views = lf.write_scene("two.json", "", ap_view + ", " + gantry_view(90));
     const Result built = run(slab_tool + " --scene " + two_views + " --out " + lf.dir / "one.slab");
@@ -641,11 +638,9 @@ TEST_CASE("drr-slab refuses an --out path without {view} for a scene of several 
     CHECK_MESSAGE(mentions(built, "{view}"), built.output);
 }
 
-// README: "drr-slab --merge --out OUT SHARDS... joins them into the same bytes a single build
-// writes". Shards hold float32 and do not record the scene's value type; the merge takes it from
-// --scene, and without one from the default scene (u16), so the shards of an f32 scene merge into
-// a u16 slab without a word. Expected: the bytes of the direct build, or a refusal.
-TEST_CASE("drr-slab --merge without --scene gives the direct build's bytes or refuses" * doctest::may_fail()) {
+// Shards carry the whole slab's value type (their samples are float32), so a merge needs no scene:
+// the shards of an f32 scene merge into the f32 slab a direct build writes.
+TEST_CASE("drr-slab --merge without --scene gives the direct build's bytes") {
     LightFieldScene lf;
     std::string text = file_bytes(lf.scene);
     const std::size_t at = text.find(R"("value_type": "u16")");
@@ -660,13 +655,12 @@ TEST_CASE("drr-slab --merge without --scene gives the direct build's bytes or re
                     .exit_code == 0);
     const Result merged = run(slab_tool + " --merge --out " + lf.dir / "merged.slab" + " " +
                               lf.dir / "part.slab.shard0of2" + " " + lf.dir / "part.slab.shard1of2");
-    if (merged.exit_code == 0)
-        CHECK_MESSAGE(same_file_bytes(lf.dir / "merged.slab", lf.dir / "direct.slab"), merged.output);
+    REQUIRE_MESSAGE(merged.exit_code == 0, merged.output);
+    CHECK_MESSAGE(same_file_bytes(lf.dir / "merged.slab", lf.dir / "direct.slab"), merged.output);
 }
 
-// drr-slab takes shard files (positional arguments) without --merge and ignores them: a build
-// with a stray file name on its command line succeeds. Expected: a refusal.
-TEST_CASE("drr-slab refuses file arguments without --merge" * doctest::may_fail()) {
+// File arguments mean shards to merge; anywhere else they are a mistake, not something to ignore.
+TEST_CASE("drr-slab refuses file arguments without --merge") {
     LightFieldScene lf;
     const Result stray = run(slab_tool + " --scene " + lf.scene + " --plan " + lf.dir / "stray.slab");
     CHECK_MESSAGE(stray.exit_code != 0, stray.output);

@@ -103,10 +103,10 @@ std::string describe_slab(const drr_slab_info &s) {
         std::snprintf(line, sizeof line, "%d samples from %.4f mm, step %.4f mm", a.count, a.first_mm, a.step_mm);
         return std::string(line);
     };
-    const double samples = double(s.payload_bytes) / (s.value_type == DRR_SLAB_F32 ? 4.0 : 2.0);
+    const double samples = double(s.payload_bytes) / (s.value_type == DRR_SLAB_F32 || s.shard_count > 1 ? 4.0 : 2.0);
     std::snprintf(text, sizeof text,
                   "format version   %u\n"
-                  "value type       %s (scale %.9g per unit)\n"
+                  "value type       %s (scale %.9g per unit)%s\n"
                   "shard            %d of %d\n"
                   "payload          %" PRIu64 " bytes (%.1f MiB), %.0f samples, checksum %016" PRIx64
                   "\n"
@@ -125,7 +125,8 @@ std::string describe_slab(const drr_slab_info &s) {
                   "v axis           %s\n"
                   "s axis           %s\n"
                   "t axis           %s\n",
-                  s.version, slab_value_type_name(s.value_type), s.scale, s.shard_index, s.shard_count, s.payload_bytes,
+                  s.version, slab_value_type_name(s.value_type), s.scale,
+        s.shard_count > 1 ? "; the whole slab's, this shard holds float32" : "", s.shard_index, s.shard_count, s.payload_bytes,
                   double(s.payload_bytes) / 1048576.0, samples, s.payload_checksum,
                   std::uint64_t(s.payload_bytes + DRR_SLAB_HEADER_BYTES), s.ct_fingerprint, s.isocenter_ct_mm[0],
                   s.isocenter_ct_mm[1], s.isocenter_ct_mm[2], s.view.source_mm[0], s.view.source_mm[1],

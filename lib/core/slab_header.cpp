@@ -134,7 +134,9 @@ std::uint64_t slab_payload_bytes(const SlabHeader &h) {
     std::uint64_t first, end;
     slab_shard_slices(g, h.shard_index, h.shard_count, &first, &end);
     const std::uint64_t per_slice = std::uint64_t(g.s.count) * std::uint64_t(g.t.count);
-    return (end - first) * per_slice * slab_value_bytes(h.type);
+    // A shard holds float32 whatever the slab's type: a U16 scale needs the whole slab.
+    const std::uint64_t value_bytes = h.shard_count > 1 ? 4 : slab_value_bytes(h.type);
+    return (end - first) * per_slice * value_bytes;
 }
 
 Status check_slab_header(const SlabHeader &h) {
@@ -158,7 +160,7 @@ Status check_slab_header(const SlabHeader &h) {
     if (!std::isfinite(g.focal_origin.norm()) || !std::isfinite(g.image_origin.norm())) return Status::format;
     if (!axis_ok(g.u) || !axis_ok(g.v) || !axis_ok(g.s) || !axis_ok(g.t)) return Status::format;
     if (h.shard_count < 1 || h.shard_index < 0 || h.shard_index >= h.shard_count) return Status::format;
-    if (h.shard_count > 1 && h.type != SlabValueType::f32) return Status::format;
+    if (h.shard_count > 1 && h.scale != 1.0) return Status::format;
     const std::uint64_t bytes = slab_payload_bytes(h);
     if (bytes == 0 && h.shard_count == 1) return Status::format;
     if (h.payload_bytes != bytes) return Status::format;

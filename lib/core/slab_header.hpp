@@ -27,7 +27,7 @@ struct SlabHeader {
     SlabGeometry geometry;
     std::uint64_t payload_bytes = 0;
     std::uint64_t payload_checksum = 0;
-    int shard_index = 0;  // shard_count 1: the whole slab; else slices of it, as float32
+    int shard_index = 0;  // shard_count 1: the whole slab; else slices of it, as float32 (`type` is the whole slab's)
     int shard_count = 1;
 };
 

@@ -300,8 +300,8 @@ typedef struct drr_slab_info {
     uint64_t payload_checksum;   /* drr_slab_checksum() of the payload */
     int32_t shard_index;         /* 0 .. shard_count-1; a shard holds slices (iu, iv) number   */
     int32_t shard_count;         /* shard_index * n / shard_count up to (shard_index+1) * n / shard_count
-                                    of the n = u.count * v.count, as float32; 1 = the whole slab.
-                                    Only whole slabs attach. */
+                                    of the n = u.count * v.count, as float32 (value_type is the whole
+                                    slab's, scale 1); 1 = the whole slab. Only whole slabs attach. */
 } drr_slab_info;
 
 /*
