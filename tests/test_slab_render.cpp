@@ -429,3 +429,41 @@ TEST_CASE("16-bit slabs: U16 and F16 render as their float32 slab, to their roun
                     float(units[k]) * float(u16_info.scale));
         }
 }
+
+// A slab sample integrates its whole line; a DRR pixel only the segment from the source to the
+// pixel. A pose that pushes tissue past the detector plane must be out of range even while its
+// rays stay inside the slab's samples.
+TEST_CASE("Coverage: a pose that moves tissue across the detector plane is out of range") {
+    std::vector<int16_t> voxels = textured_phantom(phantom_n);
+    const drr_volume volume = describe_volume(phantom_n, spacing_mm, DRR_VOXEL_I16_HU, voxels.data());
+    // The tissue box's lowest z face (voxels above the -900 HU air threshold), as drr_set_volume finds it.
+    int lowest_k = phantom_n;
+    for (std::size_t n = 0; n < voxels.size(); ++n)
+        if (voxels[n] > -900) lowest_k = std::min(lowest_k, int(n / (std::size_t(phantom_n) * phantom_n)));
+    const double tissue_low_z = volume.origin_mm[2] + (lowest_k - 0.5) * spacing_mm;
+    // Gantry 0 (beam along -z) with the detector plane 6 mm below the tissue.
+    const double sad = 300.0, sid = sad - tissue_low_z + 6.0;
+    drr_view view;
+    REQUIRE(drr_view_from_gantry(sad, sid, 0.0, 24, 20, 3.0, &view) == DRR_OK);
+    ContextMemory mem(make_config(1, 1, 24, 20, lightfield_features));
+    REQUIRE(drr_set_volume(mem.ctx, &volume, origin_point()) == DRR_OK);
+    REQUIRE(drr_set_view(mem.ctx, 0, &view) == DRR_OK);
+    drr_slab_info info;
+    REQUIRE(drr_slab_plan(mem.ctx, 0, &search_space, focal_mm, 3.0 * sad / sid, DRR_SLAB_F32, &info) == DRR_OK);
+    const std::vector<float> samples = render_slices(mem.ctx, info);
+    const Slab slab = make_slab(info, samples.data(), samples.size() * sizeof(float));
+    REQUIRE(drr_attach_slab(mem.ctx, 0, slab.blob.data(), slab.blob.size()) == DRR_OK);
+
+    // tz moves the tissue towards the detector (room z = -(sid - sad)); it touches it at:
+    const double touching = -(sid - sad) - tissue_low_z;  // -6 mm, beyond the search space's -3
+    const auto status_at = [&](double tz) {
+        const drr_pose pose = {0, 0, 0, 0, 0, tz};
+        std::vector<float> image(std::size_t(view.cols) * view.rows, sentinel);
+        const drr_status status = drr_render(mem.ctx, 0, DRR_METHOD_LIGHTFIELD, &pose, image.data(), image.size());
+        if (status != DRR_OK) CHECK(std::all_of(image.begin(), image.end(), [](float x) { return x == sentinel; }));
+        return status;
+    };
+    CHECK(status_at(touching + 1e-6) == DRR_OK);
+    CHECK(status_at(touching - 1e-6) == DRR_ERR_RANGE);
+    CHECK(status_at(touching - 1.0) == DRR_ERR_RANGE);
+}
