@@ -105,22 +105,33 @@ std::vector<drr_pose> random_poses(const drr_search_space &s, int count, unsigne
     return poses;
 }
 
-// Renders every pose `repeats` times: the images of the last round and the median ms per DRR
-// (the median over poses of each pose's median).
-double render_poses(Session &session, int view, int32_t method, const std::vector<drr_pose> &poses, int repeats,
-                    std::vector<std::vector<float>> *images) {
-    images->resize(poses.size());
-    std::vector<double> per_pose;
-    for (std::size_t p = 0; p < poses.size(); ++p) {
-        std::vector<double> ms;
-        for (int r = 0; r < repeats; ++r) {
-            const auto start = Clock::now();
-            session.render(view, method, poses[p], (*images)[p]);
-            ms.push_back(1000.0 * seconds_since(start));
-        }
-        per_pose.push_back(median(ms));
+// One way of rendering raced against others: a view of the session and a method.
+struct Contender {
+    int view;
+    int32_t method;
+    double ms = 0.0;                          // median over poses of each pose's median ms per DRR
+    std::vector<std::vector<float>> images = {};  // per pose, from the last round
+};
+
+// Renders every pose `repeats` times with each contender in turn, interleaved, so that a slow
+// spell of the shared machine falls on all of them alike.
+void race(Session &session, const std::vector<drr_pose> &poses, int repeats, std::vector<Contender> *contenders) {
+    std::vector<std::vector<std::vector<double>>> ms(contenders->size(),
+                                                     std::vector<std::vector<double>>(poses.size()));
+    for (Contender &c : *contenders) c.images.assign(poses.size(), {});
+    for (int r = 0; r < repeats; ++r)
+        for (std::size_t p = 0; p < poses.size(); ++p)
+            for (std::size_t k = 0; k < contenders->size(); ++k) {
+                Contender &c = (*contenders)[k];
+                const auto start = Clock::now();
+                session.render(c.view, c.method, poses[p], c.images[p]);
+                ms[k][p].push_back(1000.0 * seconds_since(start));
+            }
+    for (std::size_t k = 0; k < contenders->size(); ++k) {
+        std::vector<double> per_pose;
+        for (const std::vector<double> &times : ms[k]) per_pose.push_back(median(times));
+        (*contenders)[k].ms = median(per_pose);
     }
-    return median(per_pose);
 }
 
 void add_errors(const std::vector<std::vector<float>> &images, const std::vector<std::vector<float>> &reference,
@@ -177,26 +188,45 @@ void write_csv(const std::string &path, const std::vector<Row> &rows) {
     if (!out) throw std::runtime_error(path + ": write failed");
 }
 
+// Error against time, one marker series per value type. The types of one sampling share their
+// error (to three digits) and nearly their time, so one label per sampling, at its rightmost
+// point, gives the sampling and every type's slab size; lines would only join timing noise.
 void write_plot(const std::string &path, const std::vector<Row> &rows, double siddon_ms, const std::string &title) {
     drr::report::PlotSpec plot;
     plot.title = title;
     plot.x_label = "ms per DRR (log)";
     plot.y_label = "RMSE against Siddon, line-integral units (log)";
+    plot.width = 1000;
+    plot.height = 700;
+    std::vector<const Row *> rightmost;  // per sampling, the row that carries the label
+    std::vector<std::string> labels;
+    for (const Row &r : rows) {
+        if (r.method != "lightfield") continue;
+        std::size_t k = 0;
+        while (k < rightmost.size() && !(rightmost[k]->sampling.focal_mm == r.sampling.focal_mm &&
+                                         rightmost[k]->sampling.image_mm == r.sampling.image_mm))
+            ++k;
+        if (k == rightmost.size()) {
+            rightmost.push_back(&r);
+            labels.push_back(format("%g/%g mm:", r.sampling.focal_mm, r.sampling.image_mm));
+        }
+        if (r.ms > rightmost[k]->ms) rightmost[k] = &r;
+        labels[k] += format(" %s %.0f", r.value_type.c_str(), r.slab_mib);
+    }
     for (const char *type : {"f32", "f16", "u16"}) {
-        drr::report::PlotSeries series{std::string("light field, ") + type, {}, true};
+        drr::report::PlotSeries series{std::string("light field, ") + type, {}, false};
         for (const Row &r : rows)
             if (r.method == "lightfield" && r.value_type == type) {
-                char label[64];
-                std::snprintf(label, sizeof label, "%.0f MiB", r.slab_mib);
+                std::string label;
+                for (std::size_t k = 0; k < rightmost.size(); ++k)
+                    if (rightmost[k] == &r) label = labels[k] + " MiB";
                 series.points.push_back({r.ms, r.rmse, label});
             }
         if (!series.points.empty()) plot.series.push_back(series);
     }
     for (const Row &r : rows)
         if (r.method == "trilinear") plot.series.push_back({"trilinear", {{r.ms, r.rmse, "trilinear"}}, false});
-    char siddon[64];
-    std::snprintf(siddon, sizeof siddon, "Siddon (reference) %.1f ms", siddon_ms);
-    plot.x_marks.push_back({siddon_ms, siddon});
+    plot.x_marks.push_back({siddon_ms, format("Siddon (the reference) %.1f ms", siddon_ms)});
     plot.x_marks.push_back({3.0, "3 ms target"});
     drr::report::write_svg_plot(path, plot);
 }
@@ -206,23 +236,29 @@ int run(const Options &o) {
     if (o.view < 0 || o.view >= int(scene.views.size())) throw std::invalid_argument("--view outside the scene");
     const int threads = o.threads > 0 ? o.threads : scene.threads;
     SlabBuilder builder(scene, threads);
+    // The rendering context holds the reported view once per value type, so that the slabs of one
+    // sampling are attached side by side and raced against each other.
+    const std::vector<std::string> types = split(o.types);
     Scene rendering = scene;
     rendering.threads = threads;
     rendering.features = DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR | DRR_FEATURE_LIGHTFIELD;
     rendering.slab.loaded = false;
+    rendering.views.assign(types.size(), scene.views[std::size_t(o.view)]);
     Session session(scene_config(rendering, 0));
     session.set_volume(builder.ct.volume, builder.isocenter.data());
-    for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
+    for (std::size_t k = 0; k < rendering.views.size(); ++k) session.set_view(int(k), rendering.views[k]);
 
     const std::vector<drr_pose> poses = random_poses(scene.search, o.poses, o.seed);
-    std::vector<std::vector<float>> reference, images;
     std::vector<Row> rows;
+    std::vector<Contender> exact{{0, DRR_METHOD_SIDDON}, {0, DRR_METHOD_TRILINEAR}};
+    race(session, poses, o.repeats, &exact);
+    const std::vector<std::vector<float>> &reference = exact[0].images;
     Row siddon{"siddon", "-"};
-    siddon.ms = render_poses(session, o.view, DRR_METHOD_SIDDON, poses, o.repeats, &reference);
+    siddon.ms = exact[0].ms;
     rows.push_back(siddon);
     Row trilinear{"trilinear", "-"};
-    trilinear.ms = render_poses(session, o.view, DRR_METHOD_TRILINEAR, poses, o.repeats, &images);
-    add_errors(images, reference, &trilinear);
+    trilinear.ms = exact[1].ms;
+    add_errors(exact[1].images, reference, &trilinear);
     rows.push_back(trilinear);
 
     for (const Sampling &sampling : parse_samplings(o.samplings)) {
@@ -236,21 +272,29 @@ int run(const Options &o) {
         const std::vector<float> samples = build_slices(builder, planned, 0, slices, &progress);
         progress.finish();
         const double build_s = seconds_since(start);
-        for (const std::string &type : split(o.types)) {
+        std::vector<SlabBlob> blobs;
+        std::vector<Contender> lightfields;
+        std::vector<Row> sampled;
+        for (std::size_t k = 0; k < types.size(); ++k) {
             drr_slab_info info = planned;
-            info.value_type = slab_value_type_from_name(type);
+            info.value_type = slab_value_type_from_name(types[k]);
             const auto encode_start = Clock::now();
             const std::vector<unsigned char> payload = encode_payload(samples, &info);
-            const SlabBlob blob = make_slab_blob(info, payload.data());
-            const double encode_s = seconds_since(encode_start);
-            check(drr_attach_slab(session.context(), o.view, blob.data(), blob.size()), "drr_attach_slab");
-            Row row{"lightfield", type, sampling};
-            row.slab_mib = double(blob.size()) / 1048576.0;
-            row.build_s = build_s + encode_s;
-            row.ms = render_poses(session, o.view, DRR_METHOD_LIGHTFIELD, poses, o.repeats, &images);
-            check(drr_detach_slab(session.context(), o.view), "drr_detach_slab");
-            add_errors(images, reference, &row);
-            rows.push_back(row);
+            blobs.push_back(make_slab_blob(info, payload.data()));
+            Row row{"lightfield", types[k], sampling};
+            row.build_s = build_s + seconds_since(encode_start);
+            row.slab_mib = double(blobs.back().size()) / 1048576.0;
+            check(drr_attach_slab(session.context(), int(k), blobs.back().data(), blobs.back().size()),
+                  "drr_attach_slab");
+            lightfields.push_back({int(k), DRR_METHOD_LIGHTFIELD});
+            sampled.push_back(row);
+        }
+        race(session, poses, o.repeats, &lightfields);
+        for (std::size_t k = 0; k < types.size(); ++k) {
+            check(drr_detach_slab(session.context(), int(k)), "drr_detach_slab");
+            sampled[k].ms = lightfields[k].ms;
+            add_errors(lightfields[k].images, reference, &sampled[k]);
+            rows.push_back(sampled[k]);
         }
     }
 
