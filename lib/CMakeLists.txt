@@ -10,6 +10,7 @@ add_library(drr_core STATIC
   core/planner.cpp
   core/render.cpp
   core/siddon.cpp
+  core/similarity.cpp
   core/siddon_packet.cpp
   core/slab_geometry.cpp
   core/slab_header.cpp

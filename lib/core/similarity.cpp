@@ -1,0 +1,228 @@
+#include "similarity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <omp.h>
+
+namespace drr {
+namespace {
+
+int band_count(int rows) { return (rows + similarity_band_rows - 1) / similarity_band_rows; }
+
+// Runs band(thread, first_row, end_row, sums) for every band, dealt round-robin to the threads as
+// the renderer deals tiles; each band writes its own similarity_band_values sums.
+template <typename Band>
+void for_bands(int rows, int threads, double *band_sums, Band band) {
+    const int bands = band_count(rows);
+    const auto run = [&](int thread, int b) {
+        double *sums = band_sums + std::size_t(b) * similarity_band_values;
+        for (int k = 0; k < similarity_band_values; ++k) sums[k] = 0.0;
+        band(thread, b * similarity_band_rows, std::min(rows, (b + 1) * similarity_band_rows), sums);
+    };
+    if (threads <= 1) {
+        for (int b = 0; b < bands; ++b) run(0, b);
+        return;
+    }
+#pragma omp parallel num_threads(threads)
+    {
+        const int team = omp_get_num_threads(), thread = omp_get_thread_num();
+        for (int b = thread; b < bands; b += team) run(thread, b);
+    }
+}
+
+// The bands' sums added in band order: the same bits for any thread count.
+void add_bands(const double *band_sums, int rows, int count, double *total) {
+    for (int k = 0; k < count; ++k) total[k] = 0.0;
+    for (int b = 0; b < band_count(rows); ++b)
+        for (int k = 0; k < count; ++k) total[k] += band_sums[std::size_t(b) * similarity_band_values + k];
+}
+
+inline bool counts(const ImagePair &im, std::size_t at) { return im.mask == nullptr || im.mask[at] != 0; }
+
+// Pearson correlation from centred sums; false when a variance is zero.
+bool correlation(double ab, double aa, double bb, double *out) {
+    if (!(aa > 0.0) || !(bb > 0.0)) return false;
+    const double r = ab / std::sqrt(aa * bb);
+    if (!std::isfinite(r)) return false;
+    *out = std::max(-1.0, std::min(1.0, r));
+    return true;
+}
+
+// Two passes (means, then centred sums) rather than one pass of raw moments: images with a large
+// offset and a small contrast (a radiograph's flat field) would lose their variance to cancellation.
+bool ncc(const ImagePair &im, const SimilarityWorkspace &ws, int threads, double *value) {
+    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+        for (int y = r0; y < r1; ++y)
+            for (int x = 0; x < im.cols; ++x) {
+                const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
+                if (!counts(im, at)) continue;
+                s[0] += 1.0;
+                s[1] += im.a[at];
+                s[2] += im.b[at];
+            }
+    });
+    double first[3];
+    add_bands(ws.band_sums, im.rows, 3, first);
+    if (first[0] < 2.0) return false;
+    const double mean_a = first[1] / first[0], mean_b = first[2] / first[0];
+    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+        for (int y = r0; y < r1; ++y)
+            for (int x = 0; x < im.cols; ++x) {
+                const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
+                if (!counts(im, at)) continue;
+                const double da = im.a[at] - mean_a, db = im.b[at] - mean_b;
+                s[0] += da * db;
+                s[1] += da * da;
+                s[2] += db * db;
+            }
+    });
+    double second[3];
+    add_bands(ws.band_sums, im.rows, 3, second);
+    return correlation(second[0], second[1], second[2], value);
+}
+
+// Sobel derivatives along x (columns) and y (rows) at an interior pixel.
+inline void sobel(const float *p, int cols, int x, int y, double *gx, double *gy) {
+    const float *up = p + std::size_t(y - 1) * std::size_t(cols), *mid = up + cols, *down = mid + cols;
+    *gx = (double(up[x + 1]) + 2.0 * double(mid[x + 1]) + double(down[x + 1])) -
+          (double(up[x - 1]) + 2.0 * double(mid[x - 1]) + double(down[x - 1]));
+    *gy = (double(down[x - 1]) + 2.0 * double(down[x]) + double(down[x + 1])) -
+          (double(up[x - 1]) + 2.0 * double(up[x]) + double(up[x + 1]));
+}
+
+// Gradient correlation: the mean of the correlations of the x and of the y derivatives, over the
+// interior pixels in the mask (the border has no Sobel neighbourhood).
+bool gradient_correlation(const ImagePair &im, const SimilarityWorkspace &ws, int threads, double *value) {
+    if (im.cols < 3 || im.rows < 3) return false;
+    const auto each = [&](int r0, int r1, auto use) {
+        for (int y = std::max(r0, 1); y < std::min(r1, im.rows - 1); ++y)
+            for (int x = 1; x < im.cols - 1; ++x) {
+                if (!counts(im, std::size_t(y) * std::size_t(im.cols) + std::size_t(x))) continue;
+                double g[4];
+                sobel(im.a, im.cols, x, y, &g[0], &g[1]);
+                sobel(im.b, im.cols, x, y, &g[2], &g[3]);
+                use(g);
+            }
+    };
+    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+        each(r0, r1, [s](const double *g) {
+            s[0] += 1.0;
+            for (int k = 0; k < 4; ++k) s[1 + k] += g[k];
+        });
+    });
+    double first[5];
+    add_bands(ws.band_sums, im.rows, 5, first);
+    if (first[0] < 2.0) return false;
+    double mean[4];
+    for (int k = 0; k < 4; ++k) mean[k] = first[1 + k] / first[0];
+    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+        each(r0, r1, [s, &mean](const double *g) {
+            const double ax = g[0] - mean[0], ay = g[1] - mean[1], bx = g[2] - mean[2], by = g[3] - mean[3];
+            s[0] += ax * bx;
+            s[1] += ax * ax;
+            s[2] += bx * bx;
+            s[3] += ay * by;
+            s[4] += ay * ay;
+            s[5] += by * by;
+        });
+    });
+    double second[6];
+    add_bands(ws.band_sums, im.rows, 6, second);
+    double along_x, along_y;
+    if (!correlation(second[0], second[1], second[2], &along_x) ||
+        !correlation(second[3], second[4], second[5], &along_y))
+        return false;
+    *value = 0.5 * (along_x + along_y);
+    return true;
+}
+
+// Mutual information of the joint histogram of bins x bins equal-width bins spanning each image's
+// range over the mask. Counts are integers: adding the threads' histograms in any order gives the
+// same counts, and the sum over bins runs in a fixed order.
+bool mutual_information(const ImagePair &im, const SimilarityWorkspace &ws, int threads, double *value) {
+    const int bins = ws.bins;
+    if (bins < min_histogram_bins || bins > max_histogram_bins) return false;
+    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+        s[1] = s[3] = HUGE_VAL;
+        s[2] = s[4] = -HUGE_VAL;
+        for (int y = r0; y < r1; ++y)
+            for (int x = 0; x < im.cols; ++x) {
+                const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
+                if (!counts(im, at)) continue;
+                s[0] += 1.0;
+                s[1] = std::min(s[1], double(im.a[at]));
+                s[2] = std::max(s[2], double(im.a[at]));
+                s[3] = std::min(s[3], double(im.b[at]));
+                s[4] = std::max(s[4], double(im.b[at]));
+            }
+    });
+    double n = 0, low_a = HUGE_VAL, high_a = -HUGE_VAL, low_b = HUGE_VAL, high_b = -HUGE_VAL;
+    for (int b = 0; b < band_count(im.rows); ++b) {
+        const double *s = ws.band_sums + std::size_t(b) * similarity_band_values;
+        n += s[0];
+        low_a = std::min(low_a, s[1]);
+        high_a = std::max(high_a, s[2]);
+        low_b = std::min(low_b, s[3]);
+        high_b = std::max(high_b, s[4]);
+    }
+    if (n < 2.0 || !(high_a > low_a) || !(high_b > low_b)) return false;
+    const double per_a = double(bins) / (high_a - low_a), per_b = double(bins) / (high_b - low_b);
+    const auto bin = [bins](double t) { return std::min(bins - 1, int(t)); };
+    const std::size_t cells = std::size_t(bins) * std::size_t(bins);
+    const int team = threads <= 1 ? 1 : threads;
+    std::memset(ws.histograms, 0, std::size_t(team) * cells * sizeof(std::uint32_t));
+    for_bands(im.rows, threads, ws.band_sums, [&](int thread, int r0, int r1, double *) {
+        std::uint32_t *h = ws.histograms + std::size_t(thread) * cells;
+        for (int y = r0; y < r1; ++y)
+            for (int x = 0; x < im.cols; ++x) {
+                const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
+                if (!counts(im, at)) continue;
+                const int i = bin((double(im.a[at]) - low_a) * per_a), j = bin((double(im.b[at]) - low_b) * per_b);
+                ++h[std::size_t(i) * std::size_t(bins) + std::size_t(j)];
+            }
+    });
+    std::uint32_t *joint = ws.histograms;
+    for (int t = 1; t < team; ++t)
+        for (std::size_t c = 0; c < cells; ++c) joint[c] += ws.histograms[std::size_t(t) * cells + c];
+    std::uint64_t along_a[max_histogram_bins] = {}, along_b[max_histogram_bins] = {};
+    for (int i = 0; i < bins; ++i)
+        for (int j = 0; j < bins; ++j) {
+            along_a[i] += joint[std::size_t(i) * std::size_t(bins) + std::size_t(j)];
+            along_b[j] += joint[std::size_t(i) * std::size_t(bins) + std::size_t(j)];
+        }
+    double mi = 0.0;
+    for (int i = 0; i < bins; ++i)
+        for (int j = 0; j < bins; ++j) {
+            const double c = joint[std::size_t(i) * std::size_t(bins) + std::size_t(j)];
+            if (c > 0.0) mi += c * std::log(c * n / (double(along_a[i]) * double(along_b[j])));
+        }
+    mi /= n;
+    if (!std::isfinite(mi)) return false;
+    *value = mi;
+    return true;
+}
+
+}  // namespace
+
+std::size_t similarity_band_bytes(int max_rows) {
+    return std::size_t(band_count(max_rows)) * similarity_band_values * sizeof(double);
+}
+
+std::size_t similarity_histogram_bytes(int threads, int bins) {
+    return std::size_t(threads) * std::size_t(bins) * std::size_t(bins) * sizeof(std::uint32_t);
+}
+
+bool similarity(Measure measure, const ImagePair &images, const SimilarityWorkspace &ws, int threads, double *value) {
+    if (images.a == nullptr || images.b == nullptr || images.cols < 1 || images.rows < 1 || value == nullptr)
+        return false;
+    switch (measure) {
+        case Measure::ncc: return ncc(images, ws, threads, value);
+        case Measure::gradient_correlation: return gradient_correlation(images, ws, threads, value);
+        case Measure::mutual_information: return mutual_information(images, ws, threads, value);
+    }
+    return false;
+}
+
+}  // namespace drr

@@ -1,0 +1,180 @@
+// Similarity measures on cases with known answers: identical images, affine intensity changes,
+// shifts, masks, closed forms, undefined inputs, and the same bits for any thread count.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "core/similarity.hpp"
+
+using namespace drr;
+
+namespace {
+
+// Workspace for images of up to `rows` rows and `threads` threads, owning its memory.
+struct Workspace {
+    std::vector<double> bands;
+    std::vector<std::uint32_t> histograms;
+    SimilarityWorkspace ws;
+
+    Workspace(int rows, int threads, int bins)
+        : bands(similarity_band_bytes(rows) / sizeof(double)),
+          histograms(similarity_histogram_bytes(threads, bins) / sizeof(std::uint32_t)) {
+        ws.band_sums = bands.data();
+        ws.histograms = histograms.data();
+        ws.bins = bins;
+    }
+};
+
+// A smooth image with structure on several scales.
+std::vector<float> smooth_image(int cols, int rows, double shift_x = 0.0) {
+    std::vector<float> image(std::size_t(cols) * rows);
+    for (int y = 0; y < rows; ++y)
+        for (int x = 0; x < cols; ++x) {
+            const double u = (x - shift_x) / cols, v = double(y) / rows;
+            image[std::size_t(y) * cols + x] =
+                float(2.0 + std::sin(7.0 * u) * std::cos(5.0 * v) +
+                      0.5 * std::exp(-40.0 * ((u - 0.4) * (u - 0.4) + (v - 0.6) * (v - 0.6))));
+        }
+    return image;
+}
+
+double measure(Measure m, const std::vector<float> &a, const std::vector<float> &b, int cols, int rows, int threads = 1,
+               const std::vector<std::uint8_t> *mask = nullptr, int bins = 32) {
+    Workspace w(rows, threads, bins);
+    double value = -99.0;
+    const ImagePair images{a.data(), b.data(), mask ? mask->data() : nullptr, cols, rows};
+    REQUIRE(similarity(m, images, w.ws, threads, &value));
+    return value;
+}
+
+bool defined(Measure m, const std::vector<float> &a, const std::vector<float> &b, int cols, int rows,
+             const std::vector<std::uint8_t> *mask = nullptr) {
+    Workspace w(rows, 2, 16);
+    double value = -99.0;
+    const bool ok =
+        similarity(m, ImagePair{a.data(), b.data(), mask ? mask->data() : nullptr, cols, rows}, w.ws, 2, &value);
+    if (!ok) CHECK(value == -99.0);  // untouched
+    return ok;
+}
+
+constexpr Measure all_measures[] = {Measure::ncc, Measure::gradient_correlation, Measure::mutual_information};
+
+}  // namespace
+
+TEST_CASE("Similarity: identical images correlate perfectly, affine intensity changes keep the measures") {
+    const int cols = 40, rows = 33;
+    const std::vector<float> a = smooth_image(cols, rows);
+    std::vector<float> brighter(a.size()), inverted(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        brighter[i] = 3.0f * a[i] + 7.0f;
+        inverted[i] = 1.0f - 2.0f * a[i];
+    }
+    CHECK(measure(Measure::ncc, a, a, cols, rows) == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(measure(Measure::gradient_correlation, a, a, cols, rows) == doctest::Approx(1.0).epsilon(1e-12));
+    CHECK(measure(Measure::ncc, a, brighter, cols, rows) == doctest::Approx(1.0).epsilon(1e-6));
+    CHECK(measure(Measure::gradient_correlation, a, brighter, cols, rows) == doctest::Approx(1.0).epsilon(1e-6));
+    CHECK(measure(Measure::ncc, a, inverted, cols, rows) == doctest::Approx(-1.0).epsilon(1e-6));
+    CHECK(measure(Measure::gradient_correlation, a, inverted, cols, rows) == doctest::Approx(-1.0).epsilon(1e-6));
+    // Mutual information sees only which pixels share a bin: an affine map (either sign) moves the
+    // bins with the values, so it equals the image's own (its entropy), up to pixels on bin edges.
+    const double self = measure(Measure::mutual_information, a, a, cols, rows);
+    CHECK(measure(Measure::mutual_information, a, brighter, cols, rows) == doctest::Approx(self).epsilon(1e-2));
+    CHECK(measure(Measure::mutual_information, a, inverted, cols, rows) == doctest::Approx(self).epsilon(1e-2));
+}
+
+TEST_CASE("Similarity: each measure falls as one image is shifted against the other") {
+    const int cols = 64, rows = 48;
+    const std::vector<float> a = smooth_image(cols, rows);
+    for (Measure m : all_measures) {
+        CAPTURE(int(m));
+        double previous = measure(m, a, a, cols, rows);
+        for (double shift : {1.0, 2.0, 4.0}) {
+            const double now = measure(m, a, smooth_image(cols, rows, shift), cols, rows);
+            CHECK(now < previous);
+            previous = now;
+        }
+    }
+}
+
+TEST_CASE("Similarity: closed forms of the correlation and of the mutual information") {
+    // Pearson's r of (1, 2, 3, 4) and (2, 4, 5, 9): centred (-1.5, -0.5, 0.5, 1.5) and
+    // (-3, -1, 0, 4), so r = 11 / sqrt(5 * 26).
+    const std::vector<float> a{1, 2, 3, 4}, b{2, 4, 5, 9};
+    CHECK(measure(Measure::ncc, a, b, 4, 1) == doctest::Approx(11.0 / std::sqrt(5.0 * 26.0)).epsilon(1e-14));
+    // Two halves: identical two-valued images share log 2 of information, independent ones none.
+    const int side = 8;
+    std::vector<float> columns(side * side), rows_(side * side);
+    for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x) {
+            columns[std::size_t(y) * side + x] = float(x % 2);
+            rows_[std::size_t(y) * side + x] = float(y % 2);
+        }
+    CHECK(measure(Measure::mutual_information, columns, columns, side, side, 1, nullptr, 2) ==
+          doctest::Approx(std::log(2.0)).epsilon(1e-14));
+    CHECK(measure(Measure::mutual_information, columns, rows_, side, side, 1, nullptr, 2) == 0.0);
+}
+
+TEST_CASE("Similarity: the mask leaves pixels out") {
+    const int cols = 40, rows = 30;
+    const std::vector<float> a = smooth_image(cols, rows);
+    std::vector<float> b = a;
+    std::vector<std::uint8_t> mask(a.size(), 1);
+    // A corrupted corner (a collimator edge, say), masked out with a margin for the Sobel neighbours.
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10; ++x) {
+            b[std::size_t(y) * cols + x] = 50.0f * float((x * 7 + y * 3) % 5);
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (y + dy >= 0 && x + dx >= 0) mask[std::size_t(y + dy) * cols + (x + dx)] = 0;
+        }
+    for (Measure m : all_measures) {
+        CAPTURE(int(m));
+        CHECK(measure(m, a, b, cols, rows, 2, &mask) ==
+              doctest::Approx(measure(m, a, a, cols, rows, 2, &mask)).epsilon(1e-12));
+        CHECK(measure(m, a, b, cols, rows) < measure(m, a, a, cols, rows) - 0.05);
+    }
+}
+
+TEST_CASE("Similarity: constant images, empty masks and tiny images are undefined, not a number") {
+    const int cols = 20, rows = 12;
+    const std::vector<float> a = smooth_image(cols, rows), flat(a.size(), 3.5f);
+    const std::vector<std::uint8_t> none(a.size(), 0);
+    std::vector<std::uint8_t> one(a.size(), 0);
+    one[5 * cols + 5] = 1;
+    for (Measure m : all_measures) {
+        CAPTURE(int(m));
+        CHECK(defined(m, a, a, cols, rows));
+        CHECK_FALSE(defined(m, a, flat, cols, rows));
+        CHECK_FALSE(defined(m, flat, a, cols, rows));
+        CHECK_FALSE(defined(m, a, a, cols, rows, &none));
+        CHECK_FALSE(defined(m, a, a, cols, rows, &one));
+    }
+    CHECK_FALSE(defined(Measure::gradient_correlation, a, a, 2, 6));  // no interior pixel
+    Workspace w(rows, 1, 1);
+    double value = 0;
+    CHECK_FALSE(
+        similarity(Measure::mutual_information, ImagePair{a.data(), a.data(), nullptr, cols, rows}, w.ws, 1, &value));
+}
+
+TEST_CASE("Similarity: the same bits for 1, 2 and 3 threads") {
+    const int cols = 53, rows = 101;  // bands of 8 rows that do not divide the image
+    std::mt19937 rng(3);
+    std::normal_distribution<float> noise(0.0f, 0.2f);
+    const std::vector<float> a = smooth_image(cols, rows);
+    std::vector<float> b = smooth_image(cols, rows, 1.5);
+    for (float &x : b) x += noise(rng);
+    std::vector<std::uint8_t> mask(a.size(), 1);
+    for (std::size_t i = 0; i < mask.size(); i += 7) mask[i] = 0;
+    for (Measure m : all_measures) {
+        CAPTURE(int(m));
+        const double one = measure(m, a, b, cols, rows, 1, &mask, 64);
+        for (int threads : {2, 3}) {
+            const double many = measure(m, a, b, cols, rows, threads, &mask, 64);
+            CHECK(std::memcmp(&one, &many, sizeof one) == 0);
+        }
+    }
+}
