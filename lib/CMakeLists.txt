@@ -3,6 +3,7 @@
 add_library(drr_core STATIC
   core/checksum.cpp
   core/context.cpp
+  core/context_register.cpp
   core/context_slab.cpp
   core/geometry.cpp
   core/lightfield.cpp

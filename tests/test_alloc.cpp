@@ -250,3 +250,52 @@ TEST_CASE("After init, no light-field call allocates: slab building, attach, chu
         std::free(blob);
     }
 }
+
+TEST_CASE("After init, registration allocates nothing: every measure, budgets, refusals") {
+    const int n = 24;
+    const auto voxels = textured_phantom(n);
+    const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
+    for (int threads : {1, 2}) {
+        drr_config cfg = make_config(threads, 2, 32, 24, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION);
+        cfg.histogram_bins = 24;
+        const size_t size = drr_context_size(&cfg);
+        void *memory = std::aligned_alloc(64, size);
+        drr_context *ctx = nullptr;
+        REQUIRE(drr_context_init(memory, size, &cfg, &ctx) == DRR_OK);
+        std::vector<float> images[2] = {std::vector<float>(32 * 24), std::vector<float>(32 * 24)};
+        const float *radiographs[2] = {images[0].data(), images[1].data()};
+        drr_register_params p;
+        std::memset(&p, 0, sizeof p);
+        p.struct_size = sizeof p;
+        p.method = DRR_METHOD_SIDDON;
+        p.views = 2;
+        for (int k = 0; k < 6; ++k) {
+            p.search.lo[k] = -3.0;
+            p.search.hi[k] = 3.0;
+            p.initial_step[k] = 1.0;
+            p.final_step[k] = 0.1;
+        }
+        p.max_evaluations = 60;
+        const drr_pose truth{1.0, -0.5, 0.5, 1.5, -1.0, 0.5}, start{0, 0, 0, 0, 0, 0};
+        drr_register_result result;
+
+        const long calls = heap_calls_during([&] {
+            CHECK(drr_set_volume(ctx, &vol, origin_point()) == DRR_OK);
+            for (int v = 0; v < 2; ++v) {
+                drr_view view;
+                CHECK(drr_view_from_gantry(300.0, 450.0, v == 0 ? -45.0 : 45.0, 32, 24, 3.0, &view) == DRR_OK);
+                CHECK(drr_set_view(ctx, v, &view) == DRR_OK);
+                CHECK(drr_render(ctx, v, DRR_METHOD_SIDDON, &truth, images[v].data(), images[v].size()) == DRR_OK);
+            }
+            for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
+                p.measure = measure;
+                CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_OK);
+            }
+            p.views = 5;
+            CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_ERR_CAPACITY);
+            p.views = 2;
+        });
+        CHECK_MESSAGE(calls == 0, threads, " threads: ", calls, " heap calls after init");
+        std::free(memory);
+    }
+}

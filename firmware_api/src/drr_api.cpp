@@ -21,7 +21,8 @@ static_assert(DRR_OK == int(Status::ok) && DRR_ERR_ARGUMENT == int(Status::argum
                   DRR_ERR_TRUNCATED == int(Status::truncated),
               "C status codes and core statuses must agree");
 static_assert(DRR_FEATURE_SIDDON == drr::feature_siddon && DRR_FEATURE_TRILINEAR == drr::feature_trilinear &&
-                  DRR_FEATURE_LIGHTFIELD == drr::feature_lightfield,
+                  DRR_FEATURE_LIGHTFIELD == drr::feature_lightfield &&
+                  DRR_FEATURE_REGISTRATION == drr::feature_registration,
               "feature bits must agree");
 static_assert(DRR_METHOD_SIDDON == int(drr::Method::siddon) && DRR_METHOD_TRILINEAR == int(drr::Method::trilinear) &&
                   DRR_METHOD_LIGHTFIELD == int(drr::Method::lightfield),
@@ -31,6 +32,15 @@ static_assert(DRR_SLAB_F32 == int(drr::SlabValueType::f32) && DRR_SLAB_F16 == in
                   DRR_SLAB_HEADER_BYTES == drr::slab_header_bytes && DRR_SLAB_ALIGNMENT == drr::slab_alignment &&
                   DRR_MAX_SLAB_AXIS_SAMPLES == drr::max_slab_axis_samples,
               "slab constants must agree");
+static_assert(DRR_MEASURE_NCC == int(drr::Measure::ncc) &&
+                  DRR_MEASURE_GRADIENT_CORRELATION == int(drr::Measure::gradient_correlation) &&
+                  DRR_MEASURE_MUTUAL_INFORMATION == int(drr::Measure::mutual_information) &&
+                  DRR_REGISTER_CONVERGED == int(drr::RegisterOutcome::converged) &&
+                  DRR_REGISTER_EVALUATION_BUDGET == int(drr::RegisterOutcome::evaluation_budget) &&
+                  DRR_REGISTER_TIME_BUDGET == int(drr::RegisterOutcome::time_budget) &&
+                  DRR_REGISTER_AT_BOUND == int(drr::RegisterOutcome::at_bound) &&
+                  DRR_REGISTER_DEGENERATE == int(drr::RegisterOutcome::degenerate),
+              "registration constants must agree");
 static_assert(DRR_VOXEL_I16_HU == int(drr::VoxelType::i16_hu) && DRR_VOXEL_F32_MU == int(drr::VoxelType::f32_mu),
               "voxel types must agree");
 static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS == drr::max_threads &&
@@ -55,6 +65,7 @@ bool to_core(const drr_config *cfg, drr::Config *out) {
     out->features = cfg->features;
     out->trilinear_step_mm = cfg->trilinear_step_mm;
     out->slab_buffer_bytes = cfg->slab_buffer_bytes;
+    out->histogram_bins = cfg->histogram_bins;
     return true;
 }
 
@@ -312,6 +323,41 @@ drr_status drr_slab_load_end(drr_context *ctx, int32_t view) {
 drr_status drr_detach_slab(drr_context *ctx, int32_t view) {
     if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
     return to_c(core(ctx)->detach_slab(view));
+}
+
+drr_status drr_register(drr_context *ctx, const float *const radiographs[], const drr_register_params *params,
+                        const drr_pose *start, drr_register_result *out) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    if (params == nullptr || start == nullptr || out == nullptr || radiographs == nullptr) return DRR_ERR_ARGUMENT;
+    if (params->struct_size != sizeof(drr_register_params)) return DRR_ERR_ARGUMENT;
+    drr::RegisterParams p;
+    p.measure = drr::Measure(params->measure);
+    p.method = drr::Method(params->method);
+    p.views = params->views;
+    p.radiographs = radiographs;
+    p.masks = params->masks;
+    for (int k = 0; k < 6; ++k) {
+        p.bounds.lo[k] = params->search.lo[k];
+        p.bounds.hi[k] = params->search.hi[k];
+        p.steps.initial[k] = params->initial_step[k];
+        p.steps.final[k] = params->final_step[k];
+    }
+    p.max_evaluations = params->max_evaluations;
+    p.max_seconds = params->max_seconds;
+    p.clock = params->clock;
+    p.clock_user = params->clock_user;
+    const drr::Pose s{start->rx_deg, start->ry_deg, start->rz_deg, start->tx_mm, start->ty_mm, start->tz_mm};
+    drr::RegisterResult r;
+    const Status status = core(ctx)->register_pose(p, s, &r);
+    if (status != Status::ok) return to_c(status);
+    out->pose = drr_pose{r.pose.rx_deg, r.pose.ry_deg, r.pose.rz_deg, r.pose.tx_mm, r.pose.ty_mm, r.pose.tz_mm};
+    out->similarity = r.similarity;
+    out->evaluations = r.evaluations;
+    out->drrs = r.drrs;
+    out->seconds = r.seconds;
+    out->outcome = int32_t(r.outcome);
+    out->at_bound = r.at_bound;
+    return DRR_OK;
 }
 
 }  // extern "C"

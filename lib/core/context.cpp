@@ -87,28 +87,38 @@ Status Context::set_view(int index, const ViewDesc &view) {
     return Status::ok;
 }
 
+Status Context::check_method(Method method) const {
+    if (method != Method::siddon && method != Method::trilinear && method != Method::lightfield)
+        return Status::argument;
+    const std::uint32_t feature = method == Method::siddon      ? feature_siddon
+                                  : method == Method::trilinear ? feature_trilinear
+                                                                : feature_lightfield;
+    return (config_.features & feature) == 0 ? Status::unsupported : Status::ok;
+}
+
 Status Context::render(int view, Method method, const Pose &pose, float *image, std::size_t image_len) {
     if (image == nullptr) return Status::argument;
     if (method != Method::siddon && method != Method::trilinear && method != Method::lightfield)
         return Status::argument;
     if (view < 0) return Status::argument;
     if (view >= config_.max_views) return Status::capacity;
-    const std::uint32_t feature = method == Method::siddon      ? feature_siddon
-                                  : method == Method::trilinear ? feature_trilinear
-                                                                : feature_lightfield;
-    if ((config_.features & feature) == 0) return Status::unsupported;
-    const Status status = check_pose(pose);
+    Status status = check_method(method);
+    if (status != Status::ok) return status;
+    status = check_pose(pose);
     if (status != Status::ok) return status;
     if (!has_volume_ || !view_is_set(view)) return Status::state;
     const ViewDesc &desc = views()[view];
     if (image_len < std::size_t(desc.cols) * std::size_t(desc.rows)) return Status::memory;
+    return draw(view, method, pose, image);
+}
 
+Status Context::draw(int view, Method method, const Pose &pose, float *image) {
     RenderJob job;
     job.grid = &grid_;
     job.clip = tissue_;
     job.method = method;
     job.trilinear_step_mm = trilinear_step_mm_;
-    job.fan = ray_fan_in_ct(desc, pose, isocenter());
+    job.fan = ray_fan_in_ct(views()[view], pose, isocenter());
     Slab slab;
     if (method == Method::lightfield) {
         const Status planned = plan_lightfield(view, job.fan, &slab, &job.lightfield);

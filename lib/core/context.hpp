@@ -6,6 +6,7 @@
 
 #include "lightfield.hpp"
 #include "planner.hpp"
+#include "registration.hpp"
 #include "slab_header.hpp"
 #include "status.hpp"
 #include "types.hpp"
@@ -36,6 +37,9 @@ public:
     Status set_view(int index, const ViewDesc &view);
     Status render(int view, Method method, const Pose &pose, float *image, std::size_t image_len);
 
+    // Registration (context_register.cpp); see drr.h, drr_register().
+    Status register_pose(const RegisterParams &params, const Pose &start, RegisterResult *out);
+
     // Light fields (context_slab.cpp); see drr.h for what each checks.
     Status ct_fingerprint(std::uint64_t *out) const;
     Status plan_slab(int view, const SearchSpace &search, const SlabSampling &sampling, SlabValueType type,
@@ -65,8 +69,16 @@ private:
     unsigned char *slab_buffer(int view) {
         return reinterpret_cast<unsigned char *>(this) + layout_.slab_buffers + std::size_t(view) * layout_.slab_buffer_stride;
     }
+    float *drr_image(int view) {
+        return reinterpret_cast<float *>(reinterpret_cast<char *>(this) + layout_.drr_images) +
+               std::size_t(view) * std::size_t(config_.max_cols) * std::size_t(config_.max_rows);
+    }
     bool has_lightfield() const { return (config_.features & feature_lightfield) != 0; }
     Vec3 isocenter() const { return vec(isocenter_ct_mm_); }
+    // Status::ok when `method` is known and configured.
+    Status check_method(Method method) const;
+    // Renders view `view` (set, with a volume; method checked) into `image` (cols * rows floats).
+    Status draw(int view, Method method, const Pose &pose, float *image);
     // Checks common to the slab calls: the feature, the view index; then volume and view set.
     Status check_slab_call(int view) const;
     // The checks of a whole blob shared by attach and load: header, length, payload checksum,

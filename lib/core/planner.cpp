@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "context.hpp"
+#include "similarity.hpp"
 
 namespace drr {
 namespace {
@@ -22,6 +23,13 @@ Status check_config(const Config &config) {
     if (config.features == 0 || (config.features & ~known_features) != 0) return Status::argument;
     if (!std::isfinite(config.trilinear_step_mm)) return Status::not_finite;
     if (config.slab_buffer_bytes != 0 && (config.features & feature_lightfield) == 0) return Status::argument;
+    if (config.histogram_bins != 0 &&
+        ((config.features & feature_registration) == 0 || config.histogram_bins < min_histogram_bins ||
+         config.histogram_bins > max_histogram_bins))
+        return Status::argument;
+    // Registration renders its DRRs with a method of the configuration.
+    if ((config.features & feature_registration) != 0 && (config.features & ~feature_registration) == 0)
+        return Status::argument;
     if (config.trilinear_step_mm != 0.0 &&
         !(config.trilinear_step_mm >= min_spacing_mm && config.trilinear_step_mm <= max_coordinate_mm))
         return Status::argument;
@@ -37,6 +45,20 @@ Status plan_layout(const Config &config, Layout *out) {
     if ((config.features & feature_lightfield) != 0) {
         layout.slabs = layout.total;
         layout.total += align_up(std::size_t(config.max_views) * sizeof(SlabSlot));
+    }
+    if ((config.features & feature_registration) != 0) {
+        // One DRR per view: up to 64 x 16384^2 floats, beyond a 32-bit address space.
+        const double image_bytes = double(config.max_views) * config.max_cols * config.max_rows * sizeof(float);
+        if (!(image_bytes < double(SIZE_MAX / 4))) return Status::argument;
+        layout.drr_images = layout.total;
+        layout.total += align_up(std::size_t(config.max_views) * std::size_t(config.max_cols) *
+                                 std::size_t(config.max_rows) * sizeof(float));
+        layout.band_sums = layout.total;
+        layout.total += align_up(similarity_band_bytes(config.max_rows));
+        if (config.histogram_bins != 0) {
+            layout.histograms = layout.total;
+            layout.total += align_up(similarity_histogram_bytes(config.threads, config.histogram_bins));
+        }
     }
     if (config.slab_buffer_bytes != 0) {
         // The buffers must fit the address space with the rest (a 32-bit controller).

@@ -18,8 +18,10 @@ enum Feature : std::uint32_t {
     feature_siddon = 1u << 0,
     feature_trilinear = 1u << 1,
     feature_lightfield = 1u << 2,
+    feature_registration = 1u << 3,
 };
-inline constexpr std::uint32_t known_features = feature_siddon | feature_trilinear | feature_lightfield;
+inline constexpr std::uint32_t known_features =
+    feature_siddon | feature_trilinear | feature_lightfield | feature_registration;
 
 enum class Method : std::int32_t { siddon = 1, trilinear = 2, lightfield = 3 };
 
@@ -33,6 +35,7 @@ struct Config {
     std::uint32_t features = 0;
     double trilinear_step_mm = 0.0;  // 0: the volume's smallest spacing
     std::uint64_t slab_buffer_bytes = 0;  // per view, for loaded slabs (light field only)
+    int histogram_bins = 0;               // registration: joint histogram bins for mutual information; 0: none
 };
 
 inline constexpr double default_mu_water_per_mm = 0.02;

@@ -103,6 +103,7 @@ typedef int32_t drr_status;
 #define DRR_FEATURE_SIDDON (1u << 0)    /* exact ray casting */
 #define DRR_FEATURE_TRILINEAR (1u << 1) /* fixed-step trilinear ray casting */
 #define DRR_FEATURE_LIGHTFIELD (1u << 2) /* light-field rendering from slabs, and slab building */
+#define DRR_FEATURE_REGISTRATION (1u << 3) /* drr_register(): buffers for one DRR per view */
 
 /* Rendering methods of drr_render(). */
 #define DRR_METHOD_SIDDON 1    /* exact radiological path (Siddon, incremental form of Jacobs et al.) */
@@ -133,6 +134,9 @@ typedef struct drr_config {
     uint64_t slab_buffer_bytes; /* in: with DRR_FEATURE_LIGHTFIELD, bytes of slab (header included)
                                   that the context holds per view for drr_slab_load_*(); 0 = slabs
                                   are only borrowed (drr_attach_slab()). Must be 0 without light fields. */
+    int32_t histogram_bins;     /* in: with DRR_FEATURE_REGISTRATION, bins per image of the joint histogram
+                                  of DRR_MEASURE_MUTUAL_INFORMATION (2..256; threads * bins^2 counts are
+                                  reserved); 0 = no mutual information. Must be 0 without registration. */
 } drr_config;
 
 /* A CT volume. The voxels are borrowed: they must stay valid and unchanged while the context
@@ -397,6 +401,68 @@ DRR_NODISCARD drr_status drr_slab_load_end(drr_context *ctx, int32_t view);
 
 /* Detaches view `view`'s slab, if any (also stops a load). */
 DRR_NODISCARD drr_status drr_detach_slab(drr_context *ctx, int32_t view);
+
+/* ---------------------------------------------------------------------------------------------
+ * Registration
+ *
+ * drr_register() finds the pose whose DRRs of views 0 .. views-1 match the given radiographs
+ * best: the mean of the views' similarities, maximised by a bounded best-neighbour search (one
+ * step up and down along each parameter per round, the best improvement taken, all steps halved
+ * when none improves) inside the search space. Every evaluation (one pose, `views` DRRs) counts
+ * against max_evaluations, so a call never costs more than its budget. Deterministic: the same
+ * inputs give the same pose for any thread count.
+ * ------------------------------------------------------------------------------------------- */
+#define DRR_MEASURE_NCC 1                 /* normalised cross-correlation, -1..1 */
+#define DRR_MEASURE_GRADIENT_CORRELATION 2 /* mean NCC of the Sobel x and y derivatives, -1..1 */
+#define DRR_MEASURE_MUTUAL_INFORMATION 3  /* of the joint histogram (drr_config.histogram_bins), >= 0 */
+
+#define DRR_REGISTER_CONVERGED 1         /* the steps fell below their final sizes */
+#define DRR_REGISTER_EVALUATION_BUDGET 2 /* max_evaluations poses were tried */
+#define DRR_REGISTER_TIME_BUDGET 3       /* max_seconds passed, by the caller's clock */
+#define DRR_REGISTER_AT_BOUND 4          /* converged with a parameter on a search-space bound */
+#define DRR_REGISTER_DEGENERATE 5        /* a radiograph without contrast, or no defined similarity at
+                                            the start pose (e.g. outside the slab) */
+
+typedef struct drr_register_params {
+    uint32_t struct_size;           /* in: sizeof(drr_register_params) */
+    int32_t measure;                /* in: DRR_MEASURE_* */
+    int32_t method;                 /* in: DRR_METHOD_* the DRRs are rendered with (configured; light
+                                       field needs each view's slab attached) */
+    int32_t views;                  /* in: register views 0..views-1, 1..max_views */
+    const uint8_t *const *masks;    /* in: NULL, or per view NULL or cols*rows bytes (nonzero: the pixel
+                                       counts); borrowed for the call */
+    drr_search_space search;        /* in: bounds of the pose, lo <= hi, finite */
+    double initial_step[6];         /* in: first step per parameter (degrees, mm), >= final_step */
+    double final_step[6];           /* in: done when every step is below this, > 0 */
+    int32_t max_evaluations;        /* in: most poses to evaluate, >= 1 */
+    double max_seconds;             /* in: wall-time budget, checked between rounds; 0 = none, else
+                                       clock must be given */
+    double (*clock)(void *user);    /* in: the controller's clock in seconds (the library reads no
+                                       clock of its own: it makes no system calls), or NULL */
+    void *clock_user;               /* in: passed to clock */
+} drr_register_params;
+
+typedef struct drr_register_result {
+    drr_pose pose;        /* the pose found (the start pose when degenerate) */
+    double similarity;    /* mean similarity of the views at pose */
+    int32_t evaluations;  /* poses evaluated */
+    int32_t drrs;         /* DRRs rendered */
+    double seconds;       /* by the caller's clock; 0 without one */
+    int32_t outcome;      /* DRR_REGISTER_* */
+    uint32_t at_bound;    /* bit k: parameter k (rx, ry, rz, tx, ty, tz) ended on a bound */
+} drr_register_result;
+
+/*
+ * Registers the CT against `radiographs` (per view, cols*rows floats in the DRR's pixel order,
+ * borrowed for the call) starting from `start`. Needs DRR_FEATURE_REGISTRATION and the method's
+ * feature (DRR_ERR_UNSUPPORTED), mutual information needs histogram_bins; the volume and views
+ * set (DRR_ERR_STATE). `out` is written on DRR_OK only; a degenerate input is DRR_OK with outcome
+ * DRR_REGISTER_DEGENERATE. Cost: at most max_evaluations * views DRRs and as many similarity
+ * evaluations; no allocation.
+ */
+DRR_NODISCARD drr_status drr_register(drr_context *ctx, const float *const radiographs[],
+                                      const drr_register_params *params, const drr_pose *start,
+                                      drr_register_result *out);
 
 #ifdef __cplusplus
 }

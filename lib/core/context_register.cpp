@@ -1,0 +1,116 @@
+// Registration in a context: checks, the cost of a pose (its DRRs against the radiographs) and
+// the search.
+#include <cmath>
+
+#include "context.hpp"
+#include "geometry.hpp"
+#include "registration.hpp"
+
+namespace drr {
+namespace {
+
+Pose pose_of(const double x[pose_parameters]) { return Pose{x[0], x[1], x[2], x[3], x[4], x[5]}; }
+
+}  // namespace
+
+Status check_register_params(const RegisterParams &p) {
+    if (p.measure != Measure::ncc && p.measure != Measure::gradient_correlation &&
+        p.measure != Measure::mutual_information)
+        return Status::argument;
+    if (p.radiographs == nullptr || p.views < 1) return Status::argument;
+    for (int k = 0; k < pose_parameters; ++k) {
+        const double values[4] = {p.bounds.lo[k], p.bounds.hi[k], p.steps.initial[k], p.steps.final[k]};
+        for (double x : values)
+            if (!std::isfinite(x)) return Status::not_finite;
+        if (!(p.bounds.lo[k] <= p.bounds.hi[k])) return Status::argument;
+        if (!(p.steps.final[k] > 0.0) || !(p.steps.initial[k] >= p.steps.final[k])) return Status::argument;
+    }
+    if (p.max_evaluations < 1) return Status::argument;
+    if (!std::isfinite(p.max_seconds)) return Status::not_finite;
+    if (p.max_seconds < 0.0 || (p.max_seconds > 0.0 && p.clock == nullptr)) return Status::argument;
+    return Status::ok;
+}
+
+Status Context::register_pose(const RegisterParams &p, const Pose &start, RegisterResult *out) {
+    if (out == nullptr) return Status::argument;
+    if ((config_.features & feature_registration) == 0) return Status::unsupported;
+    Status status = check_register_params(p);
+    if (status != Status::ok) return status;
+    if (p.views > config_.max_views) return Status::capacity;
+    status = check_method(p.method);
+    if (status != Status::ok) return status;
+    if (p.measure == Measure::mutual_information && config_.histogram_bins == 0) return Status::unsupported;
+    status = check_pose(start);
+    if (status != Status::ok) return status;
+    if (!has_volume_) return Status::state;
+    for (int v = 0; v < p.views; ++v) {
+        if (p.radiographs[v] == nullptr) return Status::argument;
+        if (!view_is_set(v)) return Status::state;
+        if (p.method == Method::lightfield && slabs()[v].state != SlabSlot::State::attached) return Status::state;
+    }
+
+    SimilarityWorkspace ws;
+    ws.band_sums = reinterpret_cast<double *>(reinterpret_cast<char *>(this) + layout_.band_sums);
+    ws.histograms = layout_.histograms == 0
+                        ? nullptr
+                        : reinterpret_cast<std::uint32_t *>(reinterpret_cast<char *>(this) + layout_.histograms);
+    ws.bins = config_.histogram_bins;
+    const auto image_pair = [&](int v, const float *drr) {
+        const ViewDesc &view = views()[v];
+        return ImagePair{drr, p.radiographs[v], p.masks ? p.masks[v] : nullptr, view.cols, view.rows};
+    };
+    const double started = p.clock ? p.clock(p.clock_user) : 0.0;
+    RegisterResult result;
+
+    // A radiograph without contrast (blank, saturated) matches every pose alike.
+    for (int v = 0; v < p.views; ++v) {
+        double self;
+        if (!similarity(p.measure, image_pair(v, p.radiographs[v]), ws, config_.threads, &self)) {
+            result.pose = start;
+            result.outcome = RegisterOutcome::degenerate;
+            result.seconds = p.clock ? p.clock(p.clock_user) - started : 0.0;
+            *out = result;
+            return Status::ok;
+        }
+    }
+
+    int drrs = 0;
+    const auto cost = [&](const double x[pose_parameters], double *c) {
+        const Pose pose = pose_of(x);
+        double sum = 0.0;
+        for (int v = 0; v < p.views; ++v) {
+            float *drr = drr_image(v);
+            ++drrs;
+            if (draw(v, p.method, pose, drr) != Status::ok) return false;  // out of the slab's range
+            double s;
+            if (!similarity(p.measure, image_pair(v, drr), ws, config_.threads, &s)) return false;
+            sum += s;
+        }
+        *c = -sum / double(p.views);
+        return true;
+    };
+    const auto keep_going = [&] { return p.max_seconds <= 0.0 || p.clock(p.clock_user) - started < p.max_seconds; };
+    const double x0[pose_parameters] = {start.rx_deg, start.ry_deg, start.rz_deg,
+                                        start.tx_mm,  start.ty_mm,  start.tz_mm};
+    const SearchResult found = best_neighbour_search(cost, keep_going, x0, p.bounds, p.steps, p.max_evaluations);
+
+    result.pose = pose_of(found.x);
+    result.evaluations = found.evaluations;
+    result.drrs = drrs;
+    result.seconds = p.clock ? p.clock(p.clock_user) - started : 0.0;
+    for (int k = 0; k < pose_parameters; ++k)
+        if (found.at_bound[k]) result.at_bound |= 1u << k;
+    switch (found.stop) {
+        case SearchStop::undefined_start: result.outcome = RegisterOutcome::degenerate; break;
+        case SearchStop::evaluation_budget: result.outcome = RegisterOutcome::evaluation_budget; break;
+        case SearchStop::stopped: result.outcome = RegisterOutcome::time_budget; break;
+        case SearchStop::converged:
+            result.outcome = result.at_bound != 0 ? RegisterOutcome::at_bound : RegisterOutcome::converged;
+            break;
+    }
+    result.similarity = found.stop == SearchStop::undefined_start ? 0.0 : -found.cost;
+    *out = result;
+    return Status::ok;
+}
+
+}  // namespace drr

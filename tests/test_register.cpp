@@ -1,0 +1,226 @@
+// drr_register() through the C API: a known pose recovered from noise-free Siddon radiographs,
+// budgets kept, degenerate inputs and bad parameters reported, the same pose for any thread count.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "api_support.hpp"
+
+using namespace drr::test;
+
+namespace {
+
+constexpr int n = 32, cols = 40, rows = 36;
+constexpr double spacing = 2.0;
+
+// Two oblique views (gantry -45 and +45 degrees) of a textured phantom, with registration.
+struct Setup {
+    std::vector<int16_t> voxels = textured_phantom(n);
+    drr_volume volume = describe_volume(n, spacing, DRR_VOXEL_I16_HU, voxels.data());
+    ContextMemory mem;
+
+    explicit Setup(int threads = 1, uint32_t features = DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, int bins = 32)
+        : mem(config(threads, features, bins)) {
+        REQUIRE(drr_set_volume(mem.ctx, &volume, origin_point()) == DRR_OK);
+        for (int v = 0; v < 2; ++v) {
+            drr_view view;
+            REQUIRE(drr_view_from_gantry(300.0, 450.0, v == 0 ? -45.0 : 45.0, cols, rows, 2.5, &view) == DRR_OK);
+            REQUIRE(drr_set_view(mem.ctx, v, &view) == DRR_OK);
+        }
+    }
+    static drr_config config(int threads, uint32_t features, int bins) {
+        drr_config cfg = make_config(threads, 2, cols, rows, features);
+        cfg.histogram_bins = (features & DRR_FEATURE_REGISTRATION) ? bins : 0;
+        return cfg;
+    }
+    // The Siddon DRRs of both views at `pose`: noise-free radiographs.
+    std::vector<std::vector<float>> radiographs(const drr_pose &pose) {
+        std::vector<std::vector<float>> images(2, std::vector<float>(std::size_t(cols) * rows));
+        for (int v = 0; v < 2; ++v)
+            REQUIRE(drr_render(mem.ctx, v, DRR_METHOD_SIDDON, &pose, images[v].data(), images[v].size()) == DRR_OK);
+        return images;
+    }
+};
+
+drr_register_params params(int32_t measure, int max_evaluations = 2000) {
+    drr_register_params p;
+    std::memset(&p, 0, sizeof p);
+    p.struct_size = sizeof p;
+    p.measure = measure;
+    p.method = DRR_METHOD_SIDDON;
+    p.views = 2;
+    for (int k = 0; k < 6; ++k) {
+        p.search.lo[k] = k < 3 ? -5.0 : -10.0;
+        p.search.hi[k] = k < 3 ? 5.0 : 10.0;
+        p.initial_step[k] = k < 3 ? 2.0 : 4.0;
+        p.final_step[k] = k < 3 ? 0.02 : 0.04;
+    }
+    p.max_evaluations = max_evaluations;
+    return p;
+}
+
+const drr_pose identity = {0, 0, 0, 0, 0, 0};
+const drr_pose truth = {1.37, -0.83, 0.61, 2.29, -1.71, 1.13};  // off the search's step lattice
+
+double pose_error(const drr_pose &a, const drr_pose &b, int k) {
+    const double x[6] = {a.rx_deg, a.ry_deg, a.rz_deg, a.tx_mm, a.ty_mm, a.tz_mm};
+    const double y[6] = {b.rx_deg, b.ry_deg, b.rz_deg, b.tx_mm, b.ty_mm, b.tz_mm};
+    return std::abs(x[k] - y[k]);
+}
+
+drr_register_result run(Setup &s, const std::vector<std::vector<float>> &images, const drr_register_params &p,
+                        const drr_pose &start = identity) {
+    const float *radiographs[2] = {images[0].data(), images[1].data()};
+    drr_register_result r;
+    const drr_status status = drr_register(s.mem.ctx, radiographs, &p, &start, &r);
+    REQUIRE_MESSAGE(status == DRR_OK, drr_status_string(status));
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("Registration recovers a known pose from noise-free Siddon radiographs of two views") {
+    Setup s;
+    const std::vector<std::vector<float>> images = s.radiographs(truth);
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION}) {
+        CAPTURE(measure);
+        const drr_register_result r = run(s, images, params(measure));
+        CHECK(r.outcome == DRR_REGISTER_CONVERGED);
+        CHECK(r.evaluations <= 2000);
+        CHECK(r.drrs <= 2 * r.evaluations);
+        CHECK(r.similarity > 0.999);
+        for (int k = 0; k < 6; ++k) {
+            CAPTURE(k);
+            CHECK(pose_error(r.pose, truth, k) < 0.1);
+        }
+    }
+}
+
+TEST_CASE("Registration keeps its evaluation and time budgets") {
+    Setup s;
+    const std::vector<std::vector<float>> images = s.radiographs(truth);
+    for (int budget : {1, 5, 30}) {
+        const drr_register_result r = run(s, images, params(DRR_MEASURE_NCC, budget));
+        CHECK(r.outcome == DRR_REGISTER_EVALUATION_BUDGET);
+        CHECK(r.evaluations <= budget);
+        CHECK(r.drrs <= 2 * budget);
+    }
+    // A clock that advances one second each time it is read: the budget of 3 s ends the search
+    // after a few rounds, between rounds.
+    struct Ticks {
+        double now = 0;
+        static double read(void *self) { return static_cast<Ticks *>(self)->now += 1.0; }
+    } ticks;
+    drr_register_params p = params(DRR_MEASURE_NCC);
+    p.max_seconds = 3.0;
+    p.clock = &Ticks::read;
+    p.clock_user = &ticks;
+    const drr_register_result r = run(s, images, p);
+    CHECK(r.outcome == DRR_REGISTER_TIME_BUDGET);
+    CHECK(r.seconds >= 3.0);
+    CHECK(r.evaluations <= 1 + 3 * 12);
+}
+
+TEST_CASE("Registration: a pose beyond the search space ends on its bound and says so") {
+    Setup s;
+    drr_pose far = truth;
+    far.tx_mm = 6.0;
+    const std::vector<std::vector<float>> images = s.radiographs(far);
+    drr_register_params p = params(DRR_MEASURE_NCC);
+    p.search.hi[3] = 4.0;
+    const drr_register_result r = run(s, images, p);
+    CHECK(r.outcome == DRR_REGISTER_AT_BOUND);
+    CHECK(r.at_bound == (1u << 3));
+    CHECK(r.pose.tx_mm == 4.0);
+}
+
+TEST_CASE("Registration: a blank radiograph is degenerate and leaves the pose where it started") {
+    Setup s;
+    std::vector<std::vector<float>> images = s.radiographs(truth);
+    std::fill(images[1].begin(), images[1].end(), 0.25f);
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
+        const drr_register_result r = run(s, images, params(measure), truth);
+        CHECK(r.outcome == DRR_REGISTER_DEGENERATE);
+        CHECK(std::memcmp(&r.pose, &truth, sizeof truth) == 0);
+        CHECK(r.evaluations == 0);
+    }
+}
+
+TEST_CASE("Registration: the same pose and similarity, bit for bit, for 1 and 3 threads") {
+    Setup one(1), three(3);
+    const std::vector<std::vector<float>> images = one.radiographs(truth);
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
+        CAPTURE(measure);
+        const drr_register_result a = run(one, images, params(measure, 300));
+        const drr_register_result b = run(three, images, params(measure, 300));
+        CHECK(std::memcmp(&a.pose, &b.pose, sizeof a.pose) == 0);
+        CHECK(std::memcmp(&a.similarity, &b.similarity, sizeof a.similarity) == 0);
+        CHECK(a.evaluations == b.evaluations);
+    }
+}
+
+TEST_CASE("Registration: bad calls get their own status and leave the result untouched") {
+    Setup s;
+    const std::vector<std::vector<float>> images = s.radiographs(truth);
+    const float *radiographs[2] = {images[0].data(), images[1].data()};
+    const auto refused = [&](drr_context *ctx, const drr_register_params &p, drr_status expected) {
+        drr_register_result r;
+        std::memset(&r, 0xA5, sizeof r);
+        drr_register_result before = r;
+        CHECK(drr_register(ctx, radiographs, &p, &identity, &r) == expected);
+        CHECK(std::memcmp(&r, &before, sizeof r) == 0);
+    };
+    drr_register_params p = params(DRR_MEASURE_NCC);
+    p.struct_size = 4;
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(7);
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.views = 3;
+    refused(s.mem.ctx, p, DRR_ERR_CAPACITY);
+    p = params(DRR_MEASURE_NCC);
+    p.final_step[4] = 0.0;
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.initial_step[0] = 0.001;  // below the final step
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.search.lo[2] = NAN;
+    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    p = params(DRR_MEASURE_NCC);
+    p.search.lo[5] = 11.0;  // above hi
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.max_evaluations = 0;
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.max_seconds = 1.0;  // without a clock
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.method = DRR_METHOD_TRILINEAR;
+    refused(s.mem.ctx, p, DRR_ERR_UNSUPPORTED);
+    p = params(DRR_MEASURE_NCC);
+    p.method = DRR_METHOD_LIGHTFIELD;
+    refused(s.mem.ctx, p, DRR_ERR_UNSUPPORTED);
+
+    Setup no_mi(1, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, 0);
+    refused(no_mi.mem.ctx, params(DRR_MEASURE_MUTUAL_INFORMATION), DRR_ERR_UNSUPPORTED);
+    Setup no_registration(1, DRR_FEATURE_SIDDON);
+    refused(no_registration.mem.ctx, params(DRR_MEASURE_NCC), DRR_ERR_UNSUPPORTED);
+
+    // Configurations: bins without registration, registration without a rendering method.
+    drr_config cfg = make_config(1, 2, cols, rows, DRR_FEATURE_SIDDON);
+    cfg.histogram_bins = 32;
+    CHECK(drr_context_size(&cfg) == 0);
+    cfg = make_config(1, 2, cols, rows, DRR_FEATURE_REGISTRATION);
+    CHECK(drr_context_size(&cfg) == 0);
+    cfg = make_config(1, 2, cols, rows, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION);
+    cfg.histogram_bins = 1;
+    CHECK(drr_context_size(&cfg) == 0);
+    // Registration costs its buffers only when configured.
+    const drr_config plain = make_config(1, 2, cols, rows, DRR_FEATURE_SIDDON);
+    cfg.histogram_bins = 0;
+    CHECK(drr_context_size(&cfg) >= drr_context_size(&plain) + 2 * std::size_t(cols) * rows * sizeof(float));
+}
