@@ -13,7 +13,7 @@ add_subdirectory(io)
 add_subdirectory(phantom)
 
 # --- programs ---
-add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/image_error.cpp common/progress.cpp common/scene.cpp
+add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/image_error.cpp common/progress.cpp common/register_setup.cpp common/scene.cpp
   common/session.cpp common/slab_build.cpp common/slab_file.cpp)
 target_include_directories(drr_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr_tool_common PUBLIC drr::drr drr_io drr_phantom PRIVATE nlohmann_json::nlohmann_json)
@@ -27,6 +27,9 @@ target_link_libraries(drr-phantom PRIVATE drr_tool_common CLI11::CLI11)
 add_executable(drr-slab drr_slab.cpp)
 target_link_libraries(drr-slab PRIVATE drr_tool_common CLI11::CLI11)
 
+add_executable(drr-register drr_register.cpp)
+target_link_libraries(drr-register PRIVATE drr_tool_common CLI11::CLI11)
+
 add_executable(drr-sweep drr_sweep.cpp bench/machine.cpp report/svg_plot.cpp)
 target_include_directories(drr-sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-sweep PRIVATE drr_tool_common CLI11::CLI11)
@@ -35,4 +38,4 @@ add_executable(drr-bench drr_bench.cpp bench/machine.cpp bench/plastimatch_peer.
 target_include_directories(drr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-bench PRIVATE drr_tool_common CLI11::CLI11)
 
-install(TARGETS drr-render drr-phantom drr-slab drr-sweep drr-bench RUNTIME DESTINATION bin)
+install(TARGETS drr-render drr-phantom drr-slab drr-register drr-sweep drr-bench RUNTIME DESTINATION bin)

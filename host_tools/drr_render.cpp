@@ -70,26 +70,6 @@ drr::tools::Scene scene_of(const Options &o, bool threads_given) {
     return scene;
 }
 
-// Hands view `index`'s slab file to the context: borrowed as it lies in memory, or (when the
-// scene says the controller loads slabs) copied into the context in 1 MiB chunks.
-drr::tools::SlabBlob attach_slab(const drr::tools::Session &session, const drr::tools::Scene &scene, int index,
-                                 const std::string &path) {
-    using namespace drr::tools;
-    drr_slab_info info;
-    SlabBlob blob = read_slab_file(path, &info);
-    if (scene.slab.loaded) {
-        check(drr_slab_load_begin(session.context(), index, blob.size()), "drr_slab_load_begin");
-        constexpr std::size_t chunk = std::size_t(1) << 20;
-        for (std::size_t at = 0; at < blob.size(); at += chunk)
-            check(drr_slab_load_chunk(session.context(), index, blob.data() + at, std::min(chunk, blob.size() - at)),
-                  "drr_slab_load_chunk");
-        check(drr_slab_load_end(session.context(), index), "drr_slab_load_end (" + path + ")");
-    } else {
-        check(drr_attach_slab(session.context(), index, blob.data(), blob.size()), "drr_attach_slab (" + path + ")");
-    }
-    return blob;
-}
-
 int run(const Options &o, bool threads_given) {
     using namespace drr::tools;
     const drr_pose pose = parse_pose(o.pose);
@@ -113,7 +93,7 @@ int run(const Options &o, bool threads_given) {
     session.set_volume(ct.volume, iso.data());
     for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
     SlabBlob slab{0};
-    if (method == DRR_METHOD_LIGHTFIELD) slab = attach_slab(session, scene, o.view, slab_path);
+    if (method == DRR_METHOD_LIGHTFIELD) slab = attach_slab_file(session, scene.slab.loaded, o.view, slab_path);
 
     std::vector<float> image;
     std::vector<double> ms;

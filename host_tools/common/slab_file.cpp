@@ -1,5 +1,6 @@
 #include "common/slab_file.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
@@ -93,6 +94,22 @@ SlabBlob make_slab_blob(drr_slab_info info, const void *payload) {
     SlabBlob blob(DRR_SLAB_HEADER_BYTES + std::size_t(info.payload_bytes));
     check(drr_slab_write_header(&info, blob.data(), DRR_SLAB_HEADER_BYTES), "drr_slab_write_header");
     std::memcpy(blob.data() + DRR_SLAB_HEADER_BYTES, payload, std::size_t(info.payload_bytes));
+    return blob;
+}
+
+SlabBlob attach_slab_file(const Session &session, bool loaded, int view, const std::string &path) {
+    drr_slab_info info;
+    SlabBlob blob = read_slab_file(path, &info);
+    if (loaded) {
+        check(drr_slab_load_begin(session.context(), view, blob.size()), "drr_slab_load_begin");
+        constexpr std::size_t chunk = std::size_t(1) << 20;
+        for (std::size_t at = 0; at < blob.size(); at += chunk)
+            check(drr_slab_load_chunk(session.context(), view, blob.data() + at, std::min(chunk, blob.size() - at)),
+                  "drr_slab_load_chunk");
+        check(drr_slab_load_end(session.context(), view), "drr_slab_load_end (" + path + ")");
+    } else {
+        check(drr_attach_slab(session.context(), view, blob.data(), blob.size()), "drr_attach_slab (" + path + ")");
+    }
     return blob;
 }
 

@@ -41,6 +41,13 @@ void write_slab_file(const std::string &path, drr_slab_info info, const void *pa
 // slab without a file.
 SlabBlob make_slab_blob(drr_slab_info info, const void *payload);
 
+class Session;
+
+// Hands view `view`'s slab file to the session's context: borrowed as it lies in memory (keep the
+// returned blob alive while it renders), or with `loaded` copied into the context in 1 MiB chunks,
+// as a controller streams it from its storage.
+SlabBlob attach_slab_file(const Session &session, bool loaded, int view, const std::string &path);
+
 // One line per header field, for drr-slab --info.
 std::string describe_slab(const drr_slab_info &info);
 

@@ -1,0 +1,35 @@
+#pragma once
+// What the host tools need to call drr_register(): parameters from a scene, a clock, names.
+#include <string>
+#include <vector>
+
+#include "common/scene.hpp"
+#include "drr/drr.h"
+
+namespace drr::tools {
+
+// Joint histogram bins the tools configure for mutual information.
+inline constexpr int register_histogram_bins = 64;
+
+// The scene's search space, steps from 2 degrees / 4 mm down to 0.05 degrees / 0.1 mm, at most
+// max_evaluations poses, no time budget.
+drr_register_params scene_register_params(const Scene &scene, int32_t measure, int32_t method, int views,
+                                          int max_evaluations);
+
+// The configuration of a controller that registers the scene's views with `method`.
+drr_config register_config(const Scene &scene, int32_t method, uint64_t slab_bytes);
+
+// A clock for drr_register_params.clock: std::chrono::steady_clock in seconds.
+double steady_seconds(void *unused);
+
+// DRR_MEASURE_* from "ncc", "gc" (gradient correlation) or "mi"; throws std::invalid_argument.
+int32_t measure_from_name(const std::string &name);
+const char *measure_name(int32_t measure);
+// "converged", "evaluation budget", ... for DRR_REGISTER_*.
+const char *outcome_name(int32_t outcome);
+
+// Line integrals from a radiograph's intensities relative to the unattenuated beam: -log(I), with
+// I clamped to [1e-6, inf) so that a dead pixel does not make an infinity.
+std::vector<float> line_integrals_from_intensity(const std::vector<float> &intensity);
+
+}  // namespace drr::tools

@@ -1,0 +1,143 @@
+// drr-register: the pose of a CT that makes its DRRs match given radiographs (one per view of the
+// scene), found by drr_register(); prints the correction from the start pose.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "common/parse.hpp"
+#include "common/register_setup.hpp"
+#include "common/scene.hpp"
+#include "common/session.hpp"
+#include "common/slab_file.hpp"
+#include "io/tiff.hpp"
+
+namespace {
+
+using namespace drr::tools;
+
+struct Options {
+    std::string scene;
+    std::vector<std::string> radiographs;
+    std::string kind = "line-integral";
+    std::string start = "0,0,0,0,0,0";
+    std::string measure = "ncc";
+    std::string method = "siddon";
+    std::vector<std::string> slabs;
+    int max_evaluations = 1000;
+    double max_seconds = 0.0;
+    int threads = 0;
+    bool json = false;
+};
+
+const char *parameter_names[6] = {"rx_deg", "ry_deg", "rz_deg", "tx_mm", "ty_mm", "tz_mm"};
+
+std::array<double, 6> values(const drr_pose &p) { return {p.rx_deg, p.ry_deg, p.rz_deg, p.tx_mm, p.ty_mm, p.tz_mm}; }
+
+int run(const Options &o) {
+    Scene scene = o.scene.empty() ? default_scene() : load_scene(o.scene);
+    if (o.threads > 0) scene.threads = o.threads;
+    const int views = int(o.radiographs.size());
+    if (views > int(scene.views.size()))
+        throw std::invalid_argument(std::to_string(views) + " radiographs for a scene of " +
+                                    std::to_string(scene.views.size()) + " view(s)");
+    if (o.kind != "line-integral" && o.kind != "intensity")
+        throw std::invalid_argument("--kind must be line-integral or intensity");
+    const int32_t method = method_from_name(o.method), measure = measure_from_name(o.measure);
+    std::vector<std::vector<float>> images;
+    for (int v = 0; v < views; ++v) {
+        drr::io::Image image = drr::io::read_tiff_image(o.radiographs[std::size_t(v)]);
+        const drr_view &view = scene.views[std::size_t(v)];
+        if (image.cols != view.cols || image.rows != view.rows)
+            throw std::invalid_argument(o.radiographs[std::size_t(v)] + ": " + std::to_string(image.cols) + "x" +
+                                        std::to_string(image.rows) + " pixels, view " + std::to_string(v) + " has " +
+                                        std::to_string(view.cols) + "x" + std::to_string(view.rows));
+        images.push_back(o.kind == "intensity" ? line_integrals_from_intensity(image.pixels) : image.pixels);
+    }
+
+    CtInput ct = load_scene_ct(scene);
+    const std::array<double, 3> iso = scene_isocenter(scene, ct);
+    std::vector<std::string> slab_paths;
+    std::uint64_t slab_bytes = 0;
+    if (method == DRR_METHOD_LIGHTFIELD)
+        for (int v = 0; v < views; ++v) {
+            slab_paths.push_back(std::size_t(v) < o.slabs.size() ? o.slabs[std::size_t(v)] : scene_slab_path(scene, v));
+            slab_bytes = std::max<std::uint64_t>(
+                slab_bytes, read_slab_header_file(slab_paths.back()).payload_bytes + DRR_SLAB_HEADER_BYTES);
+        }
+    Session session(register_config(scene, method, slab_bytes));
+    session.set_volume(ct.volume, iso.data());
+    for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
+    std::vector<SlabBlob> slabs;
+    for (int v = 0; v < int(slab_paths.size()); ++v)
+        slabs.push_back(attach_slab_file(session, scene.slab.loaded, v, slab_paths[std::size_t(v)]));
+
+    drr_register_params params = scene_register_params(scene, measure, method, views, o.max_evaluations);
+    params.max_seconds = o.max_seconds;
+    params.clock = &steady_seconds;
+    std::vector<const float *> pointers;
+    for (const auto &image : images) pointers.push_back(image.data());
+    const drr_pose start = parse_pose(o.start);
+    drr_register_result result;
+    check(drr_register(session.context(), pointers.data(), &params, &start, &result), "drr_register");
+
+    const std::array<double, 6> from = values(start), to = values(result.pose);
+    if (o.json) {
+        std::printf("{\"outcome\": \"%s\", \"pose\": {", outcome_name(result.outcome));
+        for (int k = 0; k < 6; ++k) std::printf("%s\"%s\": %.6f", k ? ", " : "", parameter_names[k], to[k]);
+        std::printf("}, \"correction\": {");
+        for (int k = 0; k < 6; ++k) std::printf("%s\"%s\": %.6f", k ? ", " : "", parameter_names[k], to[k] - from[k]);
+        std::printf("}, \"at_bound\": [");
+        for (int k = 0, first = 1; k < 6; ++k)
+            if (result.at_bound & (1u << k)) std::printf("%s\"%s\"", first ? "" : ", ", parameter_names[k]), first = 0;
+        std::printf(
+            "], \"similarity\": %.9f, \"measure\": \"%s\", \"method\": \"%s\", \"evaluations\": %d, "
+            "\"drrs\": %d, \"seconds\": %.6f}\n",
+            result.similarity, measure_name(measure), method_name(method), result.evaluations, result.drrs,
+            result.seconds);
+        return 0;
+    }
+    std::printf("%s: %s after %d evaluations (%d DRRs, %s, %s) in %.3f s, similarity %.6f\n", ct.description.c_str(),
+                outcome_name(result.outcome), result.evaluations, result.drrs, method_name(method),
+                measure_name(measure), result.seconds, result.similarity);
+    std::printf("parameter    start      found      correction%s\n", result.at_bound ? "   (bound)" : "");
+    for (int k = 0; k < 6; ++k)
+        std::printf("%-10s %9.3f  %9.3f  %+9.3f%s\n", parameter_names[k], from[k], to[k], to[k] - from[k],
+                    (result.at_bound & (1u << k)) ? "   on a bound" : "");
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    Options o;
+    CLI::App app{
+        "drr-register: the CT pose whose DRRs match the radiographs best (one per view of the scene, in "
+        "view order), inside the scene's search space."};
+    app.add_option("--scene", o.scene, "scene file (JSON); without it, the default scene")->check(CLI::ExistingFile);
+    app.add_option("--radiograph", o.radiographs, "radiograph TIFF of view 0, 1, ... (float or 16-bit)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    app.add_option("--kind", o.kind, "what the radiographs hold: line-integral, or intensity (I / I0, taken -log)")
+        ->capture_default_str();
+    app.add_option("--start", o.start, "rx,ry,rz,tx,ty,tz: the start pose")->capture_default_str();
+    app.add_option("--measure", o.measure, "ncc, gc (gradient correlation) or mi (mutual information)")
+        ->capture_default_str();
+    app.add_option("--method", o.method, "siddon, trilinear or lightfield")->capture_default_str();
+    app.add_option("--slab", o.slabs, "slab file of view 0, 1, ... (default: the scene's slab.file)")
+        ->check(CLI::ExistingFile);
+    app.add_option("--max-evaluations", o.max_evaluations, "most poses to try")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100000000));
+    app.add_option("--max-seconds", o.max_seconds, "wall-time budget (0: none)")->capture_default_str();
+    app.add_option("--threads", o.threads, "worker threads (default: the scene's)")->check(CLI::Range(1, 256));
+    app.add_flag("--json", o.json, "print the result as one JSON object");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        return run(o);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "drr-register: %s\n", e.what());
+        return 1;
+    }
+}
