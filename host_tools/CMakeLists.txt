@@ -30,6 +30,10 @@ target_link_libraries(drr-slab PRIVATE drr_tool_common CLI11::CLI11)
 add_executable(drr-register drr_register.cpp)
 target_link_libraries(drr-register PRIVATE drr_tool_common CLI11::CLI11)
 
+add_executable(drr-register-bench drr_register_bench.cpp bench/machine.cpp report/svg_plot.cpp)
+target_include_directories(drr-register-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(drr-register-bench PRIVATE drr_tool_common CLI11::CLI11)
+
 add_executable(drr-sweep drr_sweep.cpp bench/machine.cpp report/svg_plot.cpp)
 target_include_directories(drr-sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-sweep PRIVATE drr_tool_common CLI11::CLI11)
@@ -38,4 +42,4 @@ add_executable(drr-bench drr_bench.cpp bench/machine.cpp bench/plastimatch_peer.
 target_include_directories(drr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-bench PRIVATE drr_tool_common CLI11::CLI11)
 
-install(TARGETS drr-render drr-phantom drr-slab drr-register drr-sweep drr-bench RUNTIME DESTINATION bin)
+install(TARGETS drr-render drr-phantom drr-slab drr-register drr-register-bench drr-sweep drr-bench RUNTIME DESTINATION bin)

@@ -1,0 +1,335 @@
+// drr-register-bench: the accuracy of registration against its run time. Trials with ground-truth
+// poses drawn from the search space; radiographs simulated from the truth with Siddon and made
+// realistic (exponential attenuation to intensity, a smooth gain field and scatter, Poisson
+// noise, and a detector's own log scale); registration from the identity pose with each method
+// and measure. Reports success rate (mTRE < 1 mm), mTRE median and 95th percentile, per-axis
+// errors, time and evaluations, as a Markdown table (stdout), a CSV and an SVG plot.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include <CLI/CLI.hpp>
+
+#include "bench/machine.hpp"
+#include "common/median.hpp"
+#include "common/progress.hpp"
+#include "common/register_setup.hpp"
+#include "common/scene.hpp"
+#include "common/session.hpp"
+#include "common/slab_build.hpp"
+#include "common/slab_file.hpp"
+#include "report/svg_plot.hpp"
+
+namespace {
+
+using namespace drr::tools;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+    std::string scene;
+    int trials = 50;
+    int raycast_trials = 10;
+    std::string methods = "lightfield,siddon";
+    std::string measures = "ncc,gc,mi";
+    std::string raycast_measures = "ncc";
+    int max_evaluations = 1000;
+    double photons = 20000.0;
+    unsigned seed = 7;
+    std::string csv, svg, markdown;
+};
+
+// The benchmark's scene: two oblique imagers at +-45 degrees, 256^2 pixels of 400/256 mm,
+// SAD 1000, SID 1500, the torso phantom, +-5 degrees and +-10 mm; slabs of 10 mm / 1 mm in u16.
+Scene two_view_scene() {
+    Scene scene = default_scene();
+    scene.views.clear();
+    for (double gantry : {-45.0, 45.0}) {
+        drr_view view;
+        check(drr_view_from_gantry(1000.0, 1500.0, gantry, 256, 256, 400.0 / 256.0, &view), "drr_view_from_gantry");
+        scene.views.push_back(view);
+    }
+    scene.slab.image_mm = 1.0;
+    return scene;
+}
+
+std::vector<std::string> split(const std::string &text) {
+    std::vector<std::string> out;
+    std::size_t at = 0;
+    while (at <= text.size()) {
+        const std::size_t comma = std::min(text.find(',', at), text.size());
+        if (comma > at) out.push_back(text.substr(at, comma - at));
+        at = comma + 1;
+    }
+    return out;
+}
+
+// R = Rz Ry Rx (degrees), as drr.h defines the pose.
+std::array<std::array<double, 3>, 3> rotation(const drr_pose &p) {
+    const double d = M_PI / 180.0;
+    const double cx = std::cos(p.rx_deg * d), sx = std::sin(p.rx_deg * d), cy = std::cos(p.ry_deg * d),
+                 sy = std::sin(p.ry_deg * d), cz = std::cos(p.rz_deg * d), sz = std::sin(p.rz_deg * d);
+    return {{{cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx},
+             {sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx},
+             {-sy, cy * sx, cy * cx}}};
+}
+
+// x_room = R (x_ct - c) + t.
+std::array<double, 3> to_room(const drr_pose &p, const std::array<double, 3> &x, const std::array<double, 3> &c) {
+    const auto r = rotation(p);
+    const double t[3] = {p.tx_mm, p.ty_mm, p.tz_mm};
+    std::array<double, 3> out{};
+    for (int i = 0; i < 3; ++i) {
+        out[i] = t[i];
+        for (int j = 0; j < 3; ++j) out[i] += r[i][j] * (x[j] - c[j]);
+    }
+    return out;
+}
+
+// Targets spread through the middle of the CT: a 5 x 5 x 5 grid over its central 60%.
+std::vector<std::array<double, 3>> target_points(const CtInput &ct) {
+    std::vector<std::array<double, 3>> points;
+    const auto &v = ct.voxels;
+    for (int k = 0; k < 5; ++k)
+        for (int j = 0; j < 5; ++j)
+            for (int i = 0; i < 5; ++i) {
+                const int index[3] = {i, j, k};
+                std::array<double, 3> p{};
+                for (int a = 0; a < 3; ++a)
+                    p[a] = v.origin_mm[a] + (0.2 + 0.15 * index[a]) * double(v.dims[a] - 1) * v.spacing_mm[a];
+                points.push_back(p);
+            }
+    return points;
+}
+
+double mtre(const drr_pose &found, const drr_pose &truth, const std::vector<std::array<double, 3>> &points,
+            const std::array<double, 3> &iso) {
+    double sum = 0.0;
+    for (const auto &p : points) {
+        const auto a = to_room(found, p, iso), b = to_room(truth, p, iso);
+        sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+    }
+    return sum / double(points.size());
+}
+
+// A radiograph of line integrals `p` as a detector gives it: relative intensity exp(-p) times a
+// smooth gain field plus smooth scatter, Poisson counts of `photons` per unattenuated pixel, and
+// the detector's log signal in its own units (1000 per unit of line integral, offset 50).
+std::vector<float> simulate_radiograph(const std::vector<float> &p, int cols, int rows, double photons,
+                                       std::mt19937_64 &random) {
+    std::vector<float> out(p.size());
+    for (int b = 0; b < rows; ++b)
+        for (int a = 0; a < cols; ++a) {
+            const double u = (a + 0.5) / cols, v = (b + 0.5) / rows;
+            const double gain = 1.0 + 0.08 * std::cos(2.0 * M_PI * (0.7 * u + 0.1)) * std::cos(M_PI * v);
+            const double scatter = 0.03 * std::exp(-((u - 0.5) * (u - 0.5) + (v - 0.45) * (v - 0.45)) / 0.1);
+            const std::size_t at = std::size_t(b) * cols + a;
+            const double intensity = std::exp(-double(p[at])) * gain + scatter;
+            const double counts = std::max(1.0, double(std::poisson_distribution<long>(photons * intensity)(random)));
+            out[at] = float(1000.0 * -std::log(counts / photons) + 50.0);
+        }
+    return out;
+}
+
+struct Trial {
+    drr_pose truth;
+    std::vector<std::vector<float>> radiographs;
+};
+
+struct Row {
+    std::string method, measure;
+    int trials = 0;
+    double success = 0, mtre_median = 0, mtre_p95 = 0;
+    double axis_median[6] = {};
+    double seconds_median = 0, seconds_max = 0, evaluations_median = 0;
+};
+
+double percentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double at = q * double(v.size() - 1);
+    const std::size_t lo = std::size_t(std::floor(at)), hi = std::min(v.size() - 1, lo + 1);
+    return v[lo] + (at - double(lo)) * (v[hi] - v[lo]);
+}
+
+template <typename... Args>
+std::string format(const char *pattern, Args... args) {
+    char text[256];
+    std::snprintf(text, sizeof text, pattern, args...);
+    return text;
+}
+
+int run(const Options &o) {
+    const Scene scene = o.scene.empty() ? two_view_scene() : load_scene(o.scene);
+    const int views = int(scene.views.size());
+    SlabBuilder builder(scene, scene.threads);
+    const std::vector<std::array<double, 3>> points = target_points(builder.ct);
+
+    // Ground truth and radiographs, the same for every method and measure.
+    std::mt19937_64 random(o.seed);
+    const int trials = std::max(o.trials, o.raycast_trials);
+    std::vector<Trial> cases(static_cast<std::size_t>(trials));
+    {
+        Session truth_session(register_config(scene, DRR_METHOD_SIDDON, 0));
+        truth_session.set_volume(builder.ct.volume, builder.isocenter.data());
+        for (int v = 0; v < views; ++v) truth_session.set_view(v, scene.views[std::size_t(v)]);
+        for (Trial &t : cases) {
+            double x[6];
+            for (int k = 0; k < 6; ++k)
+                x[k] = std::uniform_real_distribution<double>(scene.search.lo[k], scene.search.hi[k])(random);
+            t.truth = drr_pose{x[0], x[1], x[2], x[3], x[4], x[5]};
+            for (int v = 0; v < views; ++v) {
+                std::vector<float> p;
+                truth_session.render(v, DRR_METHOD_SIDDON, t.truth, p);
+                const drr_view &view = scene.views[std::size_t(v)];
+                t.radiographs.push_back(simulate_radiograph(p, view.cols, view.rows, o.photons, random));
+            }
+        }
+    }
+
+    std::vector<Row> rows;
+    for (const std::string &method_text : split(o.methods)) {
+        const int32_t method = method_from_name(method_text);
+        const bool raycast = method != DRR_METHOD_LIGHTFIELD;
+        // Light field: the scene's slabs, built here in memory.
+        std::vector<SlabBlob> slabs;
+        std::uint64_t slab_bytes = 0;
+        if (!raycast)
+            for (int v = 0; v < views; ++v) {
+                drr_slab_info info = builder.plan(v);
+                const std::uint64_t slices = std::uint64_t(info.u.count) * std::uint64_t(info.v.count);
+                Progress progress("slab of view " + std::to_string(v), slices, "slices");
+                const std::vector<float> samples = build_slices(builder, info, 0, slices, &progress);
+                progress.finish();
+                const std::vector<unsigned char> payload = encode_payload(samples, &info);
+                slabs.push_back(make_slab_blob(info, payload.data()));
+                slab_bytes = std::max<std::uint64_t>(slab_bytes, slabs.back().size());
+            }
+        Session session(register_config(scene, method, 0));
+        session.set_volume(builder.ct.volume, builder.isocenter.data());
+        for (int v = 0; v < views; ++v) session.set_view(v, scene.views[std::size_t(v)]);
+        for (int v = 0; v < int(slabs.size()); ++v)
+            check(drr_attach_slab(session.context(), v, slabs[std::size_t(v)].data(), slabs[std::size_t(v)].size()),
+                  "drr_attach_slab");
+        for (const std::string &measure_text : split(raycast ? o.raycast_measures : o.measures)) {
+            const int32_t measure = measure_from_name(measure_text);
+            const int count = raycast ? o.raycast_trials : o.trials;
+            drr_register_params params = scene_register_params(scene, measure, method, views, o.max_evaluations);
+            params.clock = &steady_seconds;
+            std::vector<double> errors, seconds, evaluations, axis[6];
+            int successes = 0;
+            Progress progress(method_text + " " + measure_text, std::uint64_t(count), "registrations");
+            for (int t = 0; t < count; ++t) {
+                const Trial &trial = cases[std::size_t(t)];
+                std::vector<const float *> pointers;
+                for (const auto &r : trial.radiographs) pointers.push_back(r.data());
+                const drr_pose start{0, 0, 0, 0, 0, 0};
+                drr_register_result result;
+                const auto began = Clock::now();
+                check(drr_register(session.context(), pointers.data(), &params, &start, &result), "drr_register");
+                seconds.push_back(std::chrono::duration<double>(Clock::now() - began).count());
+                const double e = mtre(result.pose, trial.truth, points, builder.isocenter);
+                errors.push_back(e);
+                successes += e < 1.0;
+                evaluations.push_back(result.evaluations);
+                const double found[6] = {result.pose.rx_deg, result.pose.ry_deg, result.pose.rz_deg,
+                                         result.pose.tx_mm,  result.pose.ty_mm,  result.pose.tz_mm};
+                const double truth[6] = {trial.truth.rx_deg, trial.truth.ry_deg, trial.truth.rz_deg,
+                                         trial.truth.tx_mm,  trial.truth.ty_mm,  trial.truth.tz_mm};
+                for (int k = 0; k < 6; ++k) axis[k].push_back(std::abs(found[k] - truth[k]));
+                progress.advance(1);
+            }
+            progress.finish();
+            Row row{method_text, measure_text, count};
+            row.success = double(successes) / count;
+            row.mtre_median = median(errors);
+            row.mtre_p95 = percentile(errors, 0.95);
+            for (int k = 0; k < 6; ++k) row.axis_median[k] = median(axis[k]);
+            row.seconds_median = median(seconds);
+            row.seconds_max = *std::max_element(seconds.begin(), seconds.end());
+            row.evaluations_median = median(evaluations);
+            rows.push_back(row);
+        }
+        for (int v = 0; v < int(slabs.size()); ++v) check(drr_detach_slab(session.context(), v), "drr_detach_slab");
+    }
+
+    std::string table = "### Registration: accuracy against run time\n\n" +
+                        format(
+                            "%s, %d views, %.0f photons per unattenuated pixel, start at the identity pose, %d "
+                            "threads, at most %d evaluations; ",
+                            builder.ct.description.c_str(), views, o.photons, scene.threads, o.max_evaluations) +
+                        drr::bench::describe_machine() +
+                        "\n\n| method | measure | trials | success (mTRE < 1 mm) | mTRE median mm | mTRE 95% mm | "
+                        "median error rx, ry, rz deg | median error tx, ty, tz mm | s per registration (median, max) "
+                        "| evaluations (median) |\n|---|---|---:|---:|---:|---:|---|---|---|---:|\n";
+    for (const Row &r : rows)
+        table += "| " + r.method + " | " + r.measure + " | " + std::to_string(r.trials) + " | " +
+                 format("%.0f%%", 100.0 * r.success) + " | " + format("%.3f", r.mtre_median) + " | " +
+                 format("%.3f", r.mtre_p95) + " | " +
+                 format("%.3f, %.3f, %.3f", r.axis_median[0], r.axis_median[1], r.axis_median[2]) + " | " +
+                 format("%.3f, %.3f, %.3f", r.axis_median[3], r.axis_median[4], r.axis_median[5]) + " | " +
+                 format("%.3f, %.3f", r.seconds_median, r.seconds_max) + " | " + format("%.0f", r.evaluations_median) +
+                 " |\n";
+    std::fputs(table.c_str(), stdout);
+    if (!o.markdown.empty()) std::ofstream(o.markdown) << table;
+    if (!o.csv.empty()) {
+        std::ofstream out(o.csv);
+        out << "method,measure,trials,success,mtre_median_mm,mtre_p95_mm,rx_deg,ry_deg,rz_deg,tx_mm,ty_mm,tz_mm,"
+               "seconds_median,seconds_max,evaluations_median\n";
+        for (const Row &r : rows) {
+            out << r.method << ',' << r.measure << ',' << r.trials << ',' << format("%.4f", r.success) << ','
+                << format("%.5f,%.5f", r.mtre_median, r.mtre_p95);
+            for (double e : r.axis_median) out << ',' << format("%.5f", e);
+            out << ',' << format("%.5f,%.5f,%.1f", r.seconds_median, r.seconds_max, r.evaluations_median) << '\n';
+        }
+        if (!out) throw std::runtime_error(o.csv + ": write failed");
+    }
+    if (!o.svg.empty()) {
+        drr::report::PlotSpec plot;
+        plot.title = "Registration: median mTRE against median time per registration";
+        plot.x_label = "s per registration (log)";
+        plot.y_label = "median mTRE, mm (log)";
+        for (const Row &r : rows)
+            plot.series.push_back({r.method + ", " + r.measure,
+                                   {{r.seconds_median, r.mtre_median, format("%.0f%% < 1 mm", 100.0 * r.success)}},
+                                   false});
+        plot.y_marks.push_back({0.5, "0.5 mm target"});
+        plot.x_marks.push_back({0.5, "0.5 s target"});
+        drr::report::write_svg_plot(o.svg, plot);
+    }
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    Options o;
+    CLI::App app{
+        "drr-register-bench: registration accuracy (mTRE against ground truth) and run time on simulated "
+        "radiographs, per method and measure."};
+    app.add_option("--scene", o.scene, "scene file (default: two 256^2 views at +-45 degrees of the torso phantom)")
+        ->check(CLI::ExistingFile);
+    app.add_option("--trials", o.trials, "trials per light-field measure")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100000));
+    app.add_option("--raycast-trials", o.raycast_trials, "trials per ray-cast measure (slower)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 100000));
+    app.add_option("--methods", o.methods, "lightfield, siddon, trilinear")->capture_default_str();
+    app.add_option("--measures", o.measures, "measures with the light field: ncc, gc, mi")->capture_default_str();
+    app.add_option("--raycast-measures", o.raycast_measures, "measures with ray casting")->capture_default_str();
+    app.add_option("--max-evaluations", o.max_evaluations, "per registration")->capture_default_str();
+    app.add_option("--photons", o.photons, "photons per unattenuated pixel (Poisson noise)")->capture_default_str();
+    app.add_option("--seed", o.seed, "seed of poses and noise")->capture_default_str();
+    app.add_option("--csv", o.csv, "also write the rows as CSV");
+    app.add_option("--svg", o.svg, "also write the plot (SVG)");
+    app.add_option("--markdown", o.markdown, "also write the table to this file");
+    CLI11_PARSE(app, argc, argv);
+    try {
+        return run(o);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "drr-register-bench: %s\n", e.what());
+        return 1;
+    }
+}
