@@ -32,6 +32,8 @@ if(DRR_BUILD_HOST_TOOLS)
     DRR_BENCH_EXE="$<TARGET_FILE:drr-bench>"
     DRR_SLAB_EXE="$<TARGET_FILE:drr-slab>"
     DRR_SWEEP_EXE="$<TARGET_FILE:drr-sweep>"
+    DRR_REGISTER_EXE="$<TARGET_FILE:drr-register>"
+    DRR_REGISTER_BENCH_EXE="$<TARGET_FILE:drr-register-bench>"
     DRR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_cli drr-phantom drr-render drr-bench drr-slab drr-sweep)
+  add_dependencies(test_cli drr-phantom drr-render drr-bench drr-slab drr-sweep drr-register drr-register-bench)
 endif()

@@ -55,6 +55,8 @@ const std::string render_tool = DRR_RENDER_EXE;
 const std::string bench_tool = DRR_BENCH_EXE;
 const std::string slab_tool = DRR_SLAB_EXE;
 const std::string sweep_tool = DRR_SWEEP_EXE;
+const std::string register_tool = DRR_REGISTER_EXE;
+const std::string register_bench_tool = DRR_REGISTER_BENCH_EXE;
 const std::string source_dir = DRR_SOURCE_DIR;
 
 }  // namespace
@@ -132,7 +134,8 @@ TEST_CASE("The tools refuse bad input with a message and a non-zero exit") {
 }
 
 TEST_CASE("Every tool answers --help") {
-    for (const std::string &tool : {phantom_tool, render_tool, bench_tool, slab_tool, sweep_tool}) {
+    for (const std::string &tool :
+         {phantom_tool, render_tool, bench_tool, slab_tool, sweep_tool, register_tool, register_bench_tool}) {
         const Result help = run(tool + " --help");
         CHECK(help.exit_code == 0);
         CHECK(help.output.find("--") != std::string::npos);
@@ -664,4 +667,58 @@ TEST_CASE("drr-slab refuses file arguments without --merge") {
     LightFieldScene lf;
     const Result stray = run(slab_tool + " --scene " + lf.scene + " --plan " + lf.dir / "stray.slab");
     CHECK_MESSAGE(stray.exit_code != 0, stray.output);
+}
+
+TEST_CASE("drr-register recovers the pose of noise-free radiographs of two views, and prints it as JSON") {
+    LightFieldScene lf;
+    const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));
+    const Pose truth{1.3, -0.7, 0.9, 2.6, -1.8, 1.2};
+    for (int v = 0; v < 2; ++v) {
+        const Result made = lf.render(two, "--method siddon --view " + std::to_string(v), truth,
+                                      "view" + std::to_string(v) + ".tif");
+        REQUIRE_MESSAGE(made.exit_code == 0, made.output);
+    }
+    const std::string radiographs = " --radiograph " + lf.dir / "view0.tif" + " --radiograph " + lf.dir / "view1.tif";
+    const Result found = run(register_tool + " --scene " + two + radiographs + " --measure ncc --json");
+    REQUIRE_MESSAGE(found.exit_code == 0, found.output);
+    CHECK(mentions(found, R"("outcome": "converged")"));
+    // The pose, read back from the JSON: within the search's final steps (0.05 deg, 0.1 mm) and
+    // the 6 mm voxels' blur of the cost, 0.2 of a unit.
+    const double expected[6] = {truth[0], truth[1], truth[2], truth[3], truth[4], truth[5]};
+    const char *names[6] = {"rx_deg", "ry_deg", "rz_deg", "tx_mm", "ty_mm", "tz_mm"};
+    const std::size_t pose_at = found.output.find("\"pose\"");
+    REQUIRE(pose_at != std::string::npos);
+    for (int k = 0; k < 6; ++k) {
+        CAPTURE(names[k]);
+        const std::size_t at = found.output.find(std::string("\"") + names[k] + "\": ", pose_at);
+        REQUIRE(at != std::string::npos);
+        const double value = std::stod(found.output.substr(at + std::strlen(names[k]) + 4));
+        CHECK(std::abs(value - expected[k]) < 0.2);
+    }
+    // Human-readable output names the outcome and every parameter; a radiograph of the wrong size
+    // and an unknown measure are refused.
+    const Result text = run(register_tool + " --scene " + two + radiographs + " --max-evaluations 20");
+    REQUIRE_MESSAGE(text.exit_code == 0, text.output);
+    CHECK(mentions(text, "evaluation budget reached"));
+    CHECK(mentions(text, "tz_mm"));
+    const Result small = run(register_tool + " --scene " + lf.scene + " --radiograph " + lf.dir / "view0.tif" +
+                             " --radiograph " + lf.dir / "view1.tif");
+    CHECK(small.exit_code != 0);
+    const Result measure = run(register_tool + " --scene " + two + radiographs + " --measure xyz");
+    CHECK(measure.exit_code != 0);
+    CHECK(mentions(measure, "xyz"));
+}
+
+TEST_CASE("drr-register-bench reports every method and measure it ran, in Markdown and CSV") {
+    LightFieldScene lf;
+    const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));
+    const Result bench = run(register_bench_tool + " --scene " + two + " --trials 2 --raycast-trials 1 --measures ncc,mi" +
+                             " --csv " + lf.dir / "r.csv" + " --svg " + lf.dir / "r.svg");
+    REQUIRE_MESSAGE(bench.exit_code == 0, bench.output);
+    CHECK(mentions(bench, "| lightfield | ncc | 2 |"));
+    CHECK(mentions(bench, "| lightfield | mi | 2 |"));
+    CHECK(mentions(bench, "| siddon | ncc | 1 |"));
+    const std::string csv = file_bytes(lf.dir / "r.csv");
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);  // header and three rows
+    CHECK(file_bytes(lf.dir / "r.svg").find("</svg>") != std::string::npos);
 }

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -299,4 +300,67 @@ TEST_CASE("A corrupt byte in the header-size field is a checksum error, as in th
         CHECK(drr_slab_read_header(bad.data(), bad.size(), &info) == DRR_ERR_CHECKSUM);
         CHECK(drr_attach_slab(scene.ctx(), 0, bad.data(), bad.size()) == DRR_ERR_CHECKSUM);
     }
+}
+
+// Headers and payloads that a checksum cannot catch, because a sick tool wrote them so.
+TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and sample values") {
+    Scene scene;
+    const Slab slab = build_slab(scene);
+    std::vector<unsigned char> header(DRR_SLAB_HEADER_BYTES);
+    const auto written = [&](drr_slab_info info) { return drr_slab_write_header(&info, header.data(), header.size()); };
+
+    drr_slab_info info = slab.info;
+    info.value_type = DRR_SLAB_U16;
+    info.payload_bytes = slab.info.payload_bytes / 2;
+    for (double scale : {1e-300, 1e300, 0.0, -1.0}) {
+        CAPTURE(scale);
+        info.scale = scale;  // the kernels multiply by a float
+        CHECK(written(info) == DRR_ERR_FORMAT);
+    }
+    info.scale = 1e-4;
+    CHECK(written(info) == DRR_OK);
+
+    // A slice is one image: s.count * t.count beyond a detector's worth of pixels is refused,
+    // whatever the payload (its byte count would wrap a 32-bit size_t).
+    info = slab.info;
+    info.s.count = 65536;
+    info.t.count = 65537;
+    info.u.count = info.v.count = 2;
+    info.payload_bytes = uint64_t(4) * 65536 * 65537 * 4;
+    CHECK(written(info) == DRR_ERR_FORMAT);
+
+    // Shards: at most 65536, and never more samples than a whole slab may have.
+    info = slab.info;
+    info.shard_count = 65537;
+    info.shard_index = 0;
+    CHECK(written(info) == DRR_ERR_FORMAT);
+
+    // Samples must be finite and >= 0: a NaN, an infinity or a negative value in an F32 payload
+    // with a valid checksum is refused.
+    std::vector<float> samples(slab.samples(), slab.samples() + slab_samples(slab.info));
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -0.5f}) {
+        CAPTURE(bad);
+        std::vector<float> sick = samples;
+        sick[sick.size() / 3] = bad;
+        const Slab made = make_slab(slab.info, sick.data(), sick.size() * sizeof(float));
+        CHECK(drr_attach_slab(scene.ctx(), 0, made.blob.data(), made.blob.size()) == DRR_ERR_FORMAT);
+    }
+    std::vector<float> signed_zero = samples;
+    signed_zero[7] = -0.0f;
+    const Slab zero = make_slab(slab.info, signed_zero.data(), signed_zero.size() * sizeof(float));
+    CHECK(drr_attach_slab(scene.ctx(), 0, zero.blob.data(), zero.blob.size()) == DRR_OK);
+
+    // F16: an infinity in the payload is refused, and the encoder will not write one.
+    drr_slab_info half = slab.info;
+    half.value_type = DRR_SLAB_F16;
+    half.payload_bytes = slab.info.payload_bytes / 2;
+    std::vector<uint16_t> halves(samples.size());
+    REQUIRE(drr_slab_encode_values(samples.data(), samples.size(), DRR_SLAB_F16, 1.0, halves.data()) == DRR_OK);
+    halves[halves.size() / 2] = 0x7c00;
+    const Slab infinite = make_slab(half, halves.data(), halves.size() * sizeof(uint16_t));
+    CHECK(drr_attach_slab(scene.ctx(), 0, infinite.blob.data(), infinite.blob.size()) == DRR_ERR_FORMAT);
+    const float too_big = 70000.0f;
+    uint16_t out = 0x1234;
+    CHECK(drr_slab_encode_values(&too_big, 1, DRR_SLAB_F16, 1.0, &out) == DRR_ERR_RANGE);
+    CHECK(out == 0x1234);
 }

@@ -181,12 +181,18 @@ TEST_CASE("Light-field calls out of order or outside the configuration") {
         CHECK(drr_slab_load_begin(ctx, 0, blob.size() + 1) == DRR_ERR_CAPACITY);
         CHECK(same_floats(loader.render(DRR_METHOD_LIGHTFIELD, identity), borrowed));
 
-        // A load that ends early leaves the view without a slab, and is over.
+        // A load that ends early leaves the view without a slab and changes nothing: the load stays
+        // open, so the rest of the bytes can still come and complete it.
         REQUIRE(drr_slab_load_begin(ctx, 0, blob.size()) == DRR_OK);
         expect_render_refused(ctx, 0, DRR_METHOD_LIGHTFIELD, identity, pixels, DRR_ERR_STATE, "begin detaches");
         CHECK(drr_slab_load_chunk(ctx, 0, blob.data(), blob.size() / 2) == DRR_OK);
         CHECK(drr_slab_load_end(ctx, 0) == DRR_ERR_TRUNCATED);
         expect_render_refused(ctx, 0, DRR_METHOD_LIGHTFIELD, identity, pixels, DRR_ERR_STATE, "truncated load");
+        CHECK(drr_slab_load_end(ctx, 0) == DRR_ERR_TRUNCATED);
+        CHECK(drr_slab_load_chunk(ctx, 0, blob.data() + blob.size() / 2, blob.size() - blob.size() / 2) == DRR_OK);
+        REQUIRE(drr_slab_load_end(ctx, 0) == DRR_OK);
+        CHECK(same_floats(loader.render(DRR_METHOD_LIGHTFIELD, identity), borrowed));
+        // Once attached, the load is over.
         CHECK(drr_slab_load_chunk(ctx, 0, blob.data(), 1) == DRR_ERR_STATE);
         CHECK(drr_slab_load_end(ctx, 0) == DRR_ERR_STATE);
 

@@ -36,6 +36,7 @@ Checksum64::Checksum64(std::uint64_t seed)
     : lane_{seed + prime1 + prime2, seed + prime2, seed, seed - prime1}, pending_{} {}
 
 void Checksum64::add(const void *data, std::size_t bytes) {
+    if (bytes == 0) return;  // data may be null then
     const auto *p = static_cast<const unsigned char *>(data);
     total_ += bytes;
     if (pending_bytes_ > 0) {

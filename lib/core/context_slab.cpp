@@ -82,7 +82,7 @@ Status Context::render_slab_slice(const SlabHeader &header, int iu, int iv, floa
         return Status::mismatch;
     const SlabGeometry &g = header.geometry;
     if (iu < 0 || iu >= g.u.count || iv < 0 || iv >= g.v.count) return Status::argument;
-    if (slice_len < std::size_t(g.s.count) * std::size_t(g.t.count)) return Status::memory;
+    if (std::uint64_t(slice_len) < std::uint64_t(g.s.count) * std::uint64_t(g.t.count)) return Status::memory;
     double low[3], high[3];
     box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
     RenderJob job;
@@ -117,6 +117,9 @@ Status Context::check_slab_blob(int view, const unsigned char *blob, std::size_t
     if (h.payload_bytes > std::uint64_t(bytes - slab_header_bytes)) return Status::truncated;
     if (checksum64(blob + slab_header_bytes, std::size_t(h.payload_bytes)) != h.payload_checksum)
         return Status::checksum;
+    // Line integrals are finite and >= 0: a sick builder's NaN would spread over whole pixels.
+    if (!slab_values_valid(h.type, blob + slab_header_bytes, std::size_t(h.payload_bytes) / slab_value_bytes(h.type)))
+        return Status::format;
     status = check_slab_made_for(view, h);
     if (status != Status::ok) return status;
     *out = h;
@@ -175,9 +178,9 @@ Status Context::load_slab_end(int view) {
     if (status == Status::ok && slot.received < slot.expected) status = Status::truncated;
     SlabHeader h;
     if (status == Status::ok) status = check_slab_blob(view, slab_buffer(view), std::size_t(slot.received), &h);
-    // The load is over either way: on failure the view has no slab.
-    slot = SlabSlot{};
+    // On failure the load stays as it was (begin again, or detach): a failing call changes nothing.
     if (status != Status::ok) return status;
+    slot = SlabSlot{};
     slot.state = SlabSlot::State::attached;
     slot.in_buffer = true;
     slot.header = h;

@@ -143,14 +143,6 @@ int rows8(const SlabGeometry &g, const LightfieldImage &im, int b, int a0, int a
 
 }  // namespace
 
-bool avx2_kernel_available() {
-    // F16C from CPUID leaf 1 (ECX bit 29): clang 14's __builtin_cpu_supports does not know it;
-    // AVX2 from the builtin, which also checks that the OS saves the AVX registers.
-    unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
-    const bool f16c = __get_cpuid(1, &eax, &ebx, &ecx, &edx) && (ecx & (1u << 29)) != 0;
-    return f16c && __builtin_cpu_supports("avx2");
-}
-
 int row_avx2(const Slab &slab, const LightfieldImage &image, int b, int a0, int a1, float *row) {
     const SlabGeometry &g = slab.geometry;
     switch (slab.type) {
@@ -172,6 +164,27 @@ int row_avx2(const Slab &slab, const LightfieldImage &image, int b, int a0, int 
 #else
 #pragma GCC pop_options
 #endif
+
+// Outside the AVX2 region: this runs on every CPU, also those without AVX2.
+namespace drr::lightfield_detail {
+namespace {
+
+// F16C from CPUID leaf 1 (ECX bit 29): clang 14's __builtin_cpu_supports does not know it; AVX2
+// from the builtin, which also checks that the OS saves the AVX registers. Asked once, at load
+// time: CPUID is a VM exit under a hypervisor, too slow for every image.
+bool cpu_has_avx2_f16c() {
+    unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+    const bool f16c = __get_cpuid(1, &eax, &ebx, &ecx, &edx) && (ecx & (1u << 29)) != 0;
+    __builtin_cpu_init();
+    return f16c && __builtin_cpu_supports("avx2");
+}
+const bool avx2_f16c = cpu_has_avx2_f16c();
+
+}  // namespace
+
+bool avx2_kernel_available() { return avx2_f16c; }
+
+}  // namespace drr::lightfield_detail
 
 #else
 

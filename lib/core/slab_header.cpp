@@ -1,5 +1,6 @@
 #include "slab_header.hpp"
 
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 
@@ -143,7 +144,9 @@ Status check_slab_header(const SlabHeader &h) {
     if (h.version != slab_format_version) return Status::version;
     if (h.type != SlabValueType::f32 && h.type != SlabValueType::f16 && h.type != SlabValueType::u16)
         return Status::format;
-    if (!std::isfinite(h.scale) || !(h.scale > 0.0)) return Status::format;
+    // The kernels multiply by the scale as a float: it must be a normal float.
+    if (!std::isfinite(h.scale) || !(h.scale >= double(FLT_MIN)) || !(h.scale <= double(FLT_MAX)))
+        return Status::format;
     if (h.type != SlabValueType::u16 && h.scale != 1.0) return Status::format;
     if (!finite_all(h.search.lo, 6) || !finite_all(h.search.hi, 6)) return Status::format;
     for (int a = 0; a < 6; ++a)
@@ -159,7 +162,11 @@ Status check_slab_header(const SlabHeader &h) {
     if (!unit(g.normal) || !unit(g.axis_u) || !unit(g.axis_v)) return Status::format;
     if (!std::isfinite(g.focal_origin.norm()) || !std::isfinite(g.image_origin.norm())) return Status::format;
     if (!axis_ok(g.u) || !axis_ok(g.v) || !axis_ok(g.s) || !axis_ok(g.t)) return Status::format;
-    if (h.shard_count < 1 || h.shard_index < 0 || h.shard_index >= h.shard_count) return Status::format;
+    // A slice is rendered as one image: its pixel count must fit the renderer's int tiles.
+    if (double(g.s.count) * double(g.t.count) > double(max_slab_slice_samples)) return Status::format;
+    if (!(g.samples() <= max_slab_samples)) return Status::format;
+    if (h.shard_count < 1 || h.shard_count > max_slab_shards || h.shard_index < 0 || h.shard_index >= h.shard_count)
+        return Status::format;
     if (h.shard_count > 1 && h.scale != 1.0) return Status::format;
     const std::uint64_t bytes = slab_payload_bytes(h);
     if (bytes == 0 && h.shard_count == 1) return Status::format;

@@ -14,6 +14,11 @@ namespace drr {
 inline constexpr std::uint32_t slab_format_version = 1;
 inline constexpr std::size_t slab_header_bytes = 1024;
 inline constexpr std::size_t slab_alignment = 64;
+// Most samples of one (u, v) slice: a detector's worth (it is rendered as one image, and its
+// size must fit a 32-bit size_t).
+inline constexpr std::int64_t max_slab_slice_samples = std::int64_t(max_detector_pixels) * max_detector_pixels;
+// Most shards a slab is split into (their slice ranges are computed in 64 bits).
+inline constexpr int max_slab_shards = 65536;
 
 struct SlabHeader {
     std::uint32_t version = slab_format_version;

@@ -12,6 +12,27 @@ void store_le16(std::uint16_t x, unsigned char *out) {
 
 }  // namespace
 
+bool slab_values_valid(SlabValueType type, const unsigned char *bytes, std::size_t count) {
+    switch (type) {
+    case SlabValueType::f32:
+        for (std::size_t i = 0; i < count; ++i) {
+            const std::uint32_t bits = std::uint32_t(bytes[4 * i]) | std::uint32_t(bytes[4 * i + 1]) << 8 |
+                                       std::uint32_t(bytes[4 * i + 2]) << 16 | std::uint32_t(bytes[4 * i + 3]) << 24;
+            // Not an infinity or NaN (exponent all ones), not below zero (sign set on a non-zero).
+            if ((bits & 0x7f800000u) == 0x7f800000u || (bits > 0x80000000u)) return false;
+        }
+        return true;
+    case SlabValueType::f16:
+        for (std::size_t i = 0; i < count; ++i) {
+            const std::uint16_t bits = std::uint16_t(bytes[2 * i] | bytes[2 * i + 1] << 8);
+            if ((bits & 0x7c00u) == 0x7c00u || bits > 0x8000u) return false;
+        }
+        return true;
+    case SlabValueType::u16: return true;
+    }
+    return false;
+}
+
 Status encode_slab_values(const float *values, std::size_t count, SlabValueType type, double scale,
                           unsigned char *out) {
     if (type != SlabValueType::f32 && type != SlabValueType::f16 && type != SlabValueType::u16) return Status::argument;
@@ -20,6 +41,7 @@ Status encode_slab_values(const float *values, std::size_t count, SlabValueType 
         if (!std::isfinite(values[i])) return Status::not_finite;
         if (values[i] < 0.0f) return Status::argument;
         if (type == SlabValueType::u16 && std::nearbyint(double(values[i]) / scale) > 65535.0) return Status::range;
+        if (type == SlabValueType::f16 && (float_to_half(values[i]) & 0x7c00u) == 0x7c00u) return Status::range;
     }
     for (std::size_t i = 0; i < count; ++i) {
         switch (type) {

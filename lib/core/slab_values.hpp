@@ -60,6 +60,10 @@ inline std::uint16_t float_to_half(float f) {
     return std::uint16_t(sign | (rounded >> 13));
 }
 
+// Whether `count` samples of `type` at `bytes` (little-endian) are all finite and >= 0 (a u16 unit
+// always is). One pass.
+bool slab_values_valid(SlabValueType type, const unsigned char *bytes, std::size_t count);
+
 // Encodes line integrals as samples of `type` (little-endian bytes at `out`); see drr.h,
 // drr_slab_encode_values(). Checks every value before it writes a byte.
 Status encode_slab_values(const float *values, std::size_t count, SlabValueType type, double scale, unsigned char *out);

@@ -348,9 +348,10 @@ DRR_NODISCARD drr_status drr_slab_render_slice(drr_context *ctx, const drr_slab_
 
 /*
  * Encodes `count` line integrals as slab samples of `value_type`, little-endian, to `out`
- * (count * 4 bytes for F32, count * 2 otherwise): F32 as they are, F16 rounded to nearest even,
- * U16 as round(value / scale) (scale > 0 and finite; a value above 65535 * scale is
- * DRR_ERR_RANGE). Values must be finite and >= 0 (DRR_ERR_NOT_FINITE, DRR_ERR_ARGUMENT).
+ * (count * 4 bytes for F32, count * 2 otherwise): F32 as they are, F16 rounded to nearest even
+ * (a value that rounds beyond 65504 is DRR_ERR_RANGE), U16 as round(value / scale) (scale > 0
+ * and finite; a value that rounds above 65535 units is DRR_ERR_RANGE). Values must be finite and
+ * >= 0 (DRR_ERR_NOT_FINITE, DRR_ERR_ARGUMENT).
  * `out` is untouched on failure. The scale a U16 slab records is its largest value / 65535.
  */
 DRR_NODISCARD drr_status drr_slab_encode_values(const float *values, size_t count, int32_t value_type, double scale,
@@ -376,9 +377,9 @@ DRR_NODISCARD drr_status drr_slab_read_header(const void *slab, size_t bytes, dr
  * Attaches a slab blob (header + payload, `bytes` long, DRR_SLAB_ALIGNMENT aligned) to view
  * `view`, borrowed: it must stay valid and unchanged while attached. Checks, in order: the header
  * as drr_slab_read_header() does, a whole slab (shard_count 1, else DRR_ERR_FORMAT), its length
- * (DRR_ERR_TRUNCATED), the payload checksum (DRR_ERR_CHECKSUM, one pass over the payload), then
- * that it was made for this CT (fingerprint), isocentre and view, with geometry derived from
- * that view (DRR_ERR_MISMATCH). On any failure nothing is attached and an earlier slab stays.
+ * (DRR_ERR_TRUNCATED), the payload checksum (DRR_ERR_CHECKSUM, one pass over the payload), the
+ * samples (finite and >= 0, else DRR_ERR_FORMAT; one more pass), then that it was made for this
+ * CT (fingerprint), isocentre and view, with geometry derived from that view (DRR_ERR_MISMATCH). On any failure nothing is attached and an earlier slab stays.
  * Needs DRR_FEATURE_LIGHTFIELD, a volume and the view set (DRR_ERR_STATE).
  * drr_set_volume() detaches slabs made for another CT or isocentre, drr_set_view() a view's slab
  * made for another view.
@@ -392,7 +393,8 @@ DRR_NODISCARD drr_status drr_attach_slab(drr_context *ctx, int32_t view, const v
  *     (<= slab_buffer_bytes, else DRR_ERR_CAPACITY; 0 or no buffer: DRR_ERR_ARGUMENT / UNSUPPORTED).
  *   drr_slab_load_chunk(): appends `bytes` bytes at `chunk` (more than expected: DRR_ERR_CAPACITY).
  *   drr_slab_load_end(): needs all the bytes (else DRR_ERR_TRUNCATED), then checks the slab as
- *     drr_attach_slab() does and attaches it. On failure the view has no slab.
+ *     drr_attach_slab() does and attaches it. On failure the load stays open as it was (the view
+ *     has no slab): begin again, or detach.
  * A chunk call outside begin..end is DRR_ERR_STATE.
  */
 DRR_NODISCARD drr_status drr_slab_load_begin(drr_context *ctx, int32_t view, size_t bytes);
