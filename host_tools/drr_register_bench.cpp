@@ -15,6 +15,7 @@
 
 #include "bench/machine.hpp"
 #include "common/median.hpp"
+#include "common/parse.hpp"
 #include "common/progress.hpp"
 #include "common/register_setup.hpp"
 #include "common/scene.hpp"
@@ -53,17 +54,6 @@ Scene two_view_scene() {
     }
     scene.slab.image_mm = 1.0;
     return scene;
-}
-
-std::vector<std::string> split(const std::string &text) {
-    std::vector<std::string> out;
-    std::size_t at = 0;
-    while (at <= text.size()) {
-        const std::size_t comma = std::min(text.find(',', at), text.size());
-        if (comma > at) out.push_back(text.substr(at, comma - at));
-        at = comma + 1;
-    }
-    return out;
 }
 
 // R = Rz Ry Rx (degrees), as drr.h defines the pose.
@@ -153,13 +143,6 @@ double percentile(std::vector<double> v, double q) {
     return v[lo] + (at - double(lo)) * (v[hi] - v[lo]);
 }
 
-template <typename... Args>
-std::string format(const char *pattern, Args... args) {
-    char text[256];
-    std::snprintf(text, sizeof text, pattern, args...);
-    return text;
-}
-
 int run(const Options &o) {
     const Scene scene = o.scene.empty() ? two_view_scene() : load_scene(o.scene);
     const int views = int(scene.views.size());
@@ -189,7 +172,7 @@ int run(const Options &o) {
     }
 
     std::vector<Row> rows;
-    for (const std::string &method_text : split(o.methods)) {
+    for (const std::string &method_text : split_list(o.methods)) {
         const int32_t method = method_from_name(method_text);
         const bool raycast = method != DRR_METHOD_LIGHTFIELD;
         // Light field: the scene's slabs, built here in memory.
@@ -212,7 +195,7 @@ int run(const Options &o) {
         for (int v = 0; v < int(slabs.size()); ++v)
             check(drr_attach_slab(session.context(), v, slabs[std::size_t(v)].data(), slabs[std::size_t(v)].size()),
                   "drr_attach_slab");
-        for (const std::string &measure_text : split(raycast ? o.raycast_measures : o.measures)) {
+        for (const std::string &measure_text : split_list(raycast ? o.raycast_measures : o.measures)) {
             const int32_t measure = measure_from_name(measure_text);
             const int count = raycast ? o.raycast_trials : o.trials;
             drr_register_params params = scene_register_params(scene, measure, method, views, o.max_evaluations);

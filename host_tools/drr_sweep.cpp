@@ -56,14 +56,6 @@ struct Row {
     double psnr_median = 0.0, psnr_worst = 0.0;
 };
 
-// printf into a std::string (the short cells of the tables).
-template <typename... Args>
-std::string format(const char *pattern, Args... args) {
-    char text[256];
-    std::snprintf(text, sizeof text, pattern, args...);
-    return text;
-}
-
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 std::vector<Sampling> parse_samplings(const std::string &text) {
@@ -77,17 +69,6 @@ std::vector<Sampling> parse_samplings(const std::string &text) {
         if (std::sscanf(item.c_str(), "%lf/%lf%c", &focal, &image, &tail) != 2 || !(focal > 0) || !(image > 0))
             throw std::invalid_argument("--samplings: '" + item + "' is not FOCAL_MM/IMAGE_MM");
         out.push_back({focal, image});
-        at = comma + 1;
-    }
-    return out;
-}
-
-std::vector<std::string> split(const std::string &text) {
-    std::vector<std::string> out;
-    std::size_t at = 0;
-    while (at <= text.size()) {
-        const std::size_t comma = std::min(text.find(',', at), text.size());
-        out.push_back(text.substr(at, comma - at));
         at = comma + 1;
     }
     return out;
@@ -238,7 +219,7 @@ int run(const Options &o) {
     SlabBuilder builder(scene, threads);
     // The rendering context holds the reported view once per value type, so that the slabs of one
     // sampling are attached side by side and raced against each other.
-    const std::vector<std::string> types = split(o.types);
+    const std::vector<std::string> types = split_list(o.types);
     Scene rendering = scene;
     rendering.threads = threads;
     rendering.features = DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR | DRR_FEATURE_LIGHTFIELD;

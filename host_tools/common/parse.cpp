@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace drr::tools {
 namespace {
@@ -83,6 +84,13 @@ std::vector<int> parse_int_list(const std::string &text, const std::string &what
     }
     if (values.empty()) throw std::invalid_argument(what + ": empty list");
     return values;
+}
+
+std::vector<std::string> split_list(const std::string &text) {
+    std::vector<std::string> items;
+    for (std::string &part : split(text, ','))
+        if (!part.empty()) items.push_back(std::move(part));
+    return items;
 }
 
 }  // namespace drr::tools

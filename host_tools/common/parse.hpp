@@ -2,6 +2,7 @@
 // Parsing of the small value lists the command lines take ("x,y,z", "512x384", a pose).
 // Each function throws std::invalid_argument with a message that quotes the text.
 #include <array>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,17 @@ drr_pose parse_pose(const std::string &text);
 
 // "0,30,45.5": one or more finite numbers.
 std::vector<double> parse_number_list(const std::string &text, const std::string &what);
+
+// "a,b,c": the non-empty items of a comma-separated list, as they are.
+std::vector<std::string> split_list(const std::string &text);
+
+// printf into a std::string, for the short cells of the tools' tables (at most 255 characters).
+template <typename... Args>
+std::string format(const char *pattern, Args... args) {
+    char text[256];
+    std::snprintf(text, sizeof text, pattern, args...);
+    return text;
+}
 
 // "1,2,4": positive integers.
 std::vector<int> parse_int_list(const std::string &text, const std::string &what);
