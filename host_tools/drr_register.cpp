@@ -83,27 +83,40 @@ int run(const Options &o) {
     check(drr_register(session.context(), pointers.data(), &params, &start, &result), "drr_register");
 
     const std::array<double, 6> from = values(start), to = values(result.pose);
+    // JSON pieces: the parameters whose bit is set, and one number per parameter.
+    const auto names_of = [](uint32_t bits) {
+        std::string out = "[";
+        for (int k = 0; k < 6; ++k)
+            if (bits & (1u << k)) out += std::string(out.size() > 1 ? ", " : "") + "\"" + parameter_names[k] + "\"";
+        return out + "]";
+    };
+    const auto object_of = [](const double *x, const char *pattern) {
+        std::string out = "{";
+        for (int k = 0; k < 6; ++k)
+            out += std::string(k ? ", " : "") + "\"" + parameter_names[k] + "\": " + format(pattern, x[k]);
+        return out + "}";
+    };
+    double correction[6];
+    for (int k = 0; k < 6; ++k) correction[k] = to[k] - from[k];
     if (o.json) {
-        std::printf("{\"outcome\": \"%s\", \"pose\": {", outcome_name(result.outcome));
-        for (int k = 0; k < 6; ++k) std::printf("%s\"%s\": %.6f", k ? ", " : "", parameter_names[k], to[k]);
-        std::printf("}, \"correction\": {");
-        for (int k = 0; k < 6; ++k) std::printf("%s\"%s\": %.6f", k ? ", " : "", parameter_names[k], to[k] - from[k]);
-        std::printf("}, \"at_bound\": [");
-        for (int k = 0, first = 1; k < 6; ++k)
-            if (result.at_bound & (1u << k)) std::printf("%s\"%s\"", first ? "" : ", ", parameter_names[k]), first = 0;
         std::printf(
-            "], \"similarity\": %.9f, \"measure\": \"%s\", \"method\": \"%s\", \"evaluations\": %d, "
-            "\"drrs\": %d, \"seconds\": %.6f}\n",
-            result.similarity, measure_name(measure), method_name(method), result.evaluations, result.drrs,
-            result.seconds);
+            "{\"outcome\": \"%s\", \"pose\": %s, \"correction\": %s, \"at_bound\": %s, \"weak\": %s, "
+            "\"firmness\": %s, \"similarity\": %.9f, \"measure\": \"%s\", \"method\": \"%s\", "
+            "\"evaluations\": %d, \"drrs\": %d, \"seconds\": %.6f}\n",
+            outcome_name(result.outcome), object_of(to.data(), "%.6f").c_str(), object_of(correction, "%.6f").c_str(),
+            names_of(result.at_bound).c_str(), names_of(result.weak).c_str(),
+            object_of(result.firmness, "%.6g").c_str(), result.similarity, measure_name(measure), method_name(method),
+            result.evaluations, result.drrs, result.seconds);
         return 0;
     }
     std::printf("%s: %s after %d evaluations (%d DRRs, %s, %s) in %.3f s, similarity %.6f\n", ct.description.c_str(),
                 outcome_name(result.outcome), result.evaluations, result.drrs, method_name(method),
                 measure_name(measure), result.seconds, result.similarity);
-    std::printf("parameter    start      found      correction%s\n", result.at_bound ? "   (bound)" : "");
+    std::printf("parameter    start      found      correction  firmness (per mm^2)\n");
     for (int k = 0; k < 6; ++k)
-        std::printf("%-10s %9.3f  %9.3f  %+9.3f%s\n", parameter_names[k], from[k], to[k], to[k] - from[k],
+        std::printf("%-10s %9.3f  %9.3f  %+9.3f   %s%s%s\n", parameter_names[k], from[k], to[k], correction[k],
+                    result.probed ? format("%.3g", result.firmness[k]).c_str() : "-",
+                    (result.weak & (1u << k)) ? "   weakly constrained" : "",
                     (result.at_bound & (1u << k)) ? "   on a bound" : "");
     return 0;
 }

@@ -291,6 +291,12 @@ TEST_CASE("After init, registration allocates nothing: every measure, budgets, r
                 p.measure = measure;
                 CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_OK);
             }
+            // To convergence, with the firmness probes and their eigen-decomposition.
+            p.measure = DRR_MEASURE_NCC;
+            p.max_evaluations = 3000;
+            CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_OK);
+            CHECK(result.probed == 1);
+            p.max_evaluations = 60;
             p.views = 5;
             CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_ERR_CAPACITY);
             p.views = 2;

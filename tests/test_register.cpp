@@ -224,3 +224,55 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
     cfg.histogram_bins = 0;
     CHECK(drr_context_size(&cfg) >= drr_context_size(&plain) + 2 * std::size_t(cols) * rows * sizeof(float));
 }
+
+TEST_CASE("Registration says which parameters the views hold weakly: with one view, the depth") {
+    // One AP view (gantry 0: the beam runs along room z), then the two oblique views.
+    std::vector<int16_t> voxels = textured_phantom(n);
+    const drr_volume volume = describe_volume(n, spacing, DRR_VOXEL_I16_HU, voxels.data());
+    drr_config cfg = make_config(1, 1, cols, rows, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION);
+    ContextMemory one_view(cfg);
+    REQUIRE(drr_set_volume(one_view.ctx, &volume, origin_point()) == DRR_OK);
+    drr_view ap;
+    REQUIRE(drr_view_from_gantry(300.0, 450.0, 0.0, cols, rows, 2.5, &ap) == DRR_OK);
+    REQUIRE(drr_set_view(one_view.ctx, 0, &ap) == DRR_OK);
+    std::vector<float> image(std::size_t(cols) * rows);
+    REQUIRE(drr_render(one_view.ctx, 0, DRR_METHOD_SIDDON, &truth, image.data(), image.size()) == DRR_OK);
+    drr_register_params p = params(DRR_MEASURE_NCC);
+    p.views = 1;
+    const float *radiograph[1] = {image.data()};
+    drr_register_result r;
+    REQUIRE(drr_register(one_view.ctx, radiograph, &p, &identity, &r) == DRR_OK);
+    REQUIRE(r.outcome == DRR_REGISTER_CONVERGED);
+    REQUIRE(r.probed == 1);
+    // The depth (tz for an AP view) is held over ten times less firmly than any other parameter.
+    CHECK(r.weak == (1u << 5));  // tz
+    for (int k = 0; k < 5; ++k) CHECK(r.firmness[k] > 10.0 * r.firmness[5]);
+
+    // An oblique view (gantry -45 degrees, SAD 1000: little magnification change with depth) cannot
+    // see the translation along its beam, which runs
+    // along room (-sin 45, 0, cos 45): a mix of tx and tz, each held firmly on its own.
+    drr_view oblique;
+    REQUIRE(drr_view_from_gantry(1000.0, 1500.0, -45.0, cols, rows, 2.5, &oblique) == DRR_OK);
+    REQUIRE(drr_set_view(one_view.ctx, 0, &oblique) == DRR_OK);
+    REQUIRE(drr_render(one_view.ctx, 0, DRR_METHOD_SIDDON, &truth, image.data(), image.size()) == DRR_OK);
+    drr_register_result o;
+    REQUIRE(drr_register(one_view.ctx, radiograph, &p, &identity, &o) == DRR_OK);
+    REQUIRE(o.probed == 1);
+    CHECK(o.weak == ((1u << 3) | (1u << 5)));  // tx and tz
+    CHECK(std::abs(std::abs(o.weakest_direction[3]) - std::sqrt(0.5)) < 0.1);
+    CHECK(std::abs(std::abs(o.weakest_direction[5]) - std::sqrt(0.5)) < 0.1);
+    CHECK(o.weakest_direction[3] * o.weakest_direction[5] < 0.0);  // opposite signs: (-sin, cos)
+    CHECK(o.weakest_firmness < 0.1 * std::min(o.firmness[3], o.firmness[5]));
+    // Two views in one gantry plane hold the rotation about their common axis (ry) less firmly
+    // than the rest, but not weakly; nothing else is weak.
+
+    Setup two;
+    const drr_register_result both = run(two, two.radiographs(truth), params(DRR_MEASURE_NCC));
+    REQUIRE(both.probed == 1);
+    CHECK(both.weak == 0u);
+    // A budget without room for the probes leaves them out.
+    const drr_register_result tight = run(two, two.radiographs(truth), params(DRR_MEASURE_NCC, both.evaluations - 20));
+    CHECK(tight.probed == 0);
+    CHECK(tight.weak == 0u);
+    CHECK(tight.evaluations <= both.evaluations - 20);
+}

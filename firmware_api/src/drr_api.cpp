@@ -357,6 +357,13 @@ drr_status drr_register(drr_context *ctx, const float *const radiographs[], cons
     out->seconds = r.seconds;
     out->outcome = int32_t(r.outcome);
     out->at_bound = r.at_bound;
+    out->probed = r.probed ? 1 : 0;
+    for (int k = 0; k < 6; ++k) {
+        out->firmness[k] = r.firmness[k];
+        out->weakest_direction[k] = r.weakest_direction[k];
+    }
+    out->weakest_firmness = r.weakest_firmness;
+    out->weak = r.weak;
     return DRR_OK;
 }
 

@@ -39,6 +39,9 @@ public:
 
     // Registration (context_register.cpp); see drr.h, drr_register().
     Status register_pose(const RegisterParams &params, const Pose &start, RegisterResult *out);
+    // RMS distance from the isocentre of the points of the tissue box (mm): what a degree of
+    // rotation moves a typical tissue point by, times pi / 180.
+    double tissue_radius_mm() const;
 
     // Light fields (context_slab.cpp); see drr.h for what each checks.
     Status ct_fingerprint(std::uint64_t *out) const;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "context.hpp"
+#include "firmness.hpp"
 #include "geometry.hpp"
 #include "registration.hpp"
 
@@ -29,6 +30,18 @@ Status check_register_params(const RegisterParams &p) {
     if (!std::isfinite(p.max_seconds)) return Status::not_finite;
     if (p.max_seconds < 0.0 || (p.max_seconds > 0.0 && p.clock == nullptr)) return Status::argument;
     return Status::ok;
+}
+
+double Context::tissue_radius_mm() const {
+    double low[3], high[3];
+    box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
+    double mean_square = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        // E[x^2] of x uniform on [l, h], about the isocentre.
+        const double l = low[a] - isocenter_ct_mm_[a], h = high[a] - isocenter_ct_mm_[a];
+        mean_square += (l * l + l * h + h * h) / 3.0;
+    }
+    return std::sqrt(mean_square);
 }
 
 Status Context::register_pose(const RegisterParams &p, const Pose &start, RegisterResult *out) {
@@ -96,8 +109,6 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
 
     result.pose = pose_of(found.x);
     result.evaluations = found.evaluations;
-    result.drrs = drrs;
-    result.seconds = p.clock ? p.clock(p.clock_user) - started : 0.0;
     for (int k = 0; k < pose_parameters; ++k)
         if (found.at_bound[k]) result.at_bound |= 1u << k;
     switch (found.stop) {
@@ -109,6 +120,27 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
             break;
     }
     result.similarity = found.stop == SearchStop::undefined_start ? 0.0 : -found.cost;
+    // Only after convergence: a spent time budget must not be overrun by the probes.
+    if (found.stop == SearchStop::converged && found.evaluations + firmness_evaluations <= p.max_evaluations) {
+        double step[pose_parameters], mm_per_unit[pose_parameters];
+        for (int k = 0; k < pose_parameters; ++k) {
+            // Small probes (0.25 mm, 0.125 degrees by default): the cost is quadratic only well
+            // inside a voxel, and a cross term measured beyond that hides a flat direction.
+            step[k] = p.steps.initial[k] / 16.0;
+            mm_per_unit[k] = k < 3 ? tissue_radius_mm() * (M_PI / 180.0) : 1.0;
+        }
+        const Firmness firm = measure_firmness(cost, found.x, found.cost, p.bounds, step, mm_per_unit);
+        result.evaluations += firmness_evaluations;
+        result.probed = true;
+        for (int k = 0; k < pose_parameters; ++k) {
+            result.firmness[k] = firm.diagonal[k];
+            result.weakest_direction[k] = firm.weakest_direction[k];
+        }
+        result.weakest_firmness = firm.weakest;
+        result.weak = firm.weak;
+    }
+    result.drrs = drrs;
+    result.seconds = p.clock ? p.clock(p.clock_user) - started : 0.0;
     *out = result;
     return Status::ok;
 }

@@ -41,6 +41,13 @@ struct RegisterResult {
     double seconds = 0.0;     // by the caller's clock; 0 without one
     RegisterOutcome outcome = RegisterOutcome::converged;
     std::uint32_t at_bound = 0;  // bit k: parameter k (rx, ry, rz, tx, ty, tz) ended on a bound
+    // How firmly the radiographs hold the pose (firmness.hpp): measured with firmness_evaluations
+    // more evaluations after convergence when the budget leaves room (probed), else all 0.
+    bool probed = false;
+    double firmness[pose_parameters] = {0, 0, 0, 0, 0, 0};  // curvature along each parameter, per mm^2
+    double weakest_firmness = 0.0;                           // smallest over all directions
+    double weakest_direction[pose_parameters] = {0, 0, 0, 0, 0, 0};
+    std::uint32_t weak = 0;  // bit k: parameter k takes part in a weakly constrained direction
 };
 
 // Status::ok unless the parameters themselves are bad (see Context::register_pose).

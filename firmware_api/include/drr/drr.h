@@ -452,6 +452,19 @@ typedef struct drr_register_result {
     double seconds;       /* by the caller's clock; 0 without one */
     int32_t outcome;      /* DRR_REGISTER_* */
     uint32_t at_bound;    /* bit k: parameter k (rx, ry, rz, tx, ty, tz) ended on a bound */
+    int32_t probed;       /* 1 when the search converged with room in the budget for 27 more
+                             evaluations (the cost's Hessian by finite differences, probes
+                             initial_step / 16 away), which measured what follows; else 0 and they are 0 */
+    double firmness[6];   /* how firmly the radiographs hold each parameter: the cost's curvature
+                             along it per mm^2 of the displacement of a typical tissue point
+                             (rotations converted at the RMS radius of the non-air box about the
+                             isocentre) */
+    double weakest_firmness;      /* the smallest curvature over all directions, per mm^2 */
+    double weakest_direction[6];  /* its unit direction in those mm (with one oblique view, the
+                                     translation along the beam: a mix of tx and tz, say) */
+    uint32_t weak;        /* bit k: parameter k takes part (component >= 0.3) in a direction held
+                             less than 1/25 as firmly as the firmest one: known at least 5 times
+                             less precisely */
 } drr_register_result;
 
 /*
@@ -460,7 +473,7 @@ typedef struct drr_register_result {
  * feature (DRR_ERR_UNSUPPORTED), mutual information needs histogram_bins; the volume and views
  * set (DRR_ERR_STATE). `out` is written on DRR_OK only; a degenerate input is DRR_OK with outcome
  * DRR_REGISTER_DEGENERATE. Cost: at most max_evaluations * views DRRs and as many similarity
- * evaluations; no allocation.
+ * evaluations (the firmness probes included); no allocation.
  */
 DRR_NODISCARD drr_status drr_register(drr_context *ctx, const float *const radiographs[],
                                       const drr_register_params *params, const drr_pose *start,
