@@ -93,46 +93,40 @@ inline void sobel(const float *p, int cols, int x, int y, double *gx, double *gy
 }
 
 // Gradient correlation: the mean of the correlations of the x and of the y derivatives, over the
-// interior pixels in the mask (the border has no Sobel neighbourhood).
+// interior pixels in the mask (the border has no Sobel neighbourhood). One pass of raw moments,
+// unlike NCC: a derivative has no offset to cancel (Sobel removes any constant), so its mean is
+// small against its spread and the raw sums lose nothing; one pass computes the Sobel sums once.
 bool gradient_correlation(const ImagePair &im, const SimilarityWorkspace &ws, int threads, double *value) {
     if (im.cols < 3 || im.rows < 3) return false;
-    const auto each = [&](int r0, int r1, auto use) {
+    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
         for (int y = std::max(r0, 1); y < std::min(r1, im.rows - 1); ++y)
             for (int x = 1; x < im.cols - 1; ++x) {
                 if (!counts(im, std::size_t(y) * std::size_t(im.cols) + std::size_t(x))) continue;
-                double g[4];
-                sobel(im.a, im.cols, x, y, &g[0], &g[1]);
-                sobel(im.b, im.cols, x, y, &g[2], &g[3]);
-                use(g);
+                double ax, ay, bx, by;
+                sobel(im.a, im.cols, x, y, &ax, &ay);
+                sobel(im.b, im.cols, x, y, &bx, &by);
+                s[0] += 1.0;
+                s[1] += ax;
+                s[2] += bx;
+                s[3] += ax * bx;
+                s[4] += ax * ax;
+                s[5] += bx * bx;
+                s[6] += ay;
+                s[7] += by;
+                s[8] += ay * by;
+                s[9] += ay * ay;
+                s[10] += by * by;
             }
-    };
-    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
-        each(r0, r1, [s](const double *g) {
-            s[0] += 1.0;
-            for (int k = 0; k < 4; ++k) s[1 + k] += g[k];
-        });
     });
-    double first[5];
-    add_bands(ws.band_sums, im.rows, 5, first);
-    if (first[0] < 2.0) return false;
-    double mean[4];
-    for (int k = 0; k < 4; ++k) mean[k] = first[1 + k] / first[0];
-    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
-        each(r0, r1, [s, &mean](const double *g) {
-            const double ax = g[0] - mean[0], ay = g[1] - mean[1], bx = g[2] - mean[2], by = g[3] - mean[3];
-            s[0] += ax * bx;
-            s[1] += ax * ax;
-            s[2] += bx * bx;
-            s[3] += ay * by;
-            s[4] += ay * ay;
-            s[5] += by * by;
-        });
-    });
-    double second[6];
-    add_bands(ws.band_sums, im.rows, 6, second);
+    double t[11];
+    add_bands(ws.band_sums, im.rows, 11, t);
+    const double n = t[0];
+    if (n < 2.0) return false;
+    // Centred sums from the raw ones: sum (a - mean a)(b - mean b) = sum ab - sum a sum b / n.
+    const auto centred = [n](double ab, double a, double b) { return ab - a * b / n; };
     double along_x, along_y;
-    if (!correlation(second[0], second[1], second[2], &along_x) ||
-        !correlation(second[3], second[4], second[5], &along_y))
+    if (!correlation(centred(t[3], t[1], t[2]), centred(t[4], t[1], t[1]), centred(t[5], t[2], t[2]), &along_x) ||
+        !correlation(centred(t[8], t[6], t[7]), centred(t[9], t[6], t[6]), centred(t[10], t[7], t[7]), &along_y))
         return false;
     *value = 0.5 * (along_x + along_y);
     return true;

@@ -34,7 +34,7 @@ struct SimilarityWorkspace {
     int bins = 0;
 };
 
-inline constexpr int similarity_band_values = 8;
+inline constexpr int similarity_band_values = 12;
 
 // Bytes of band sums for images of up to max_rows rows, and of histograms for `threads` threads.
 std::size_t similarity_band_bytes(int max_rows);
