@@ -276,7 +276,7 @@ int run(const Options &o) {
         for (const Row &r : rows)
             plot.series.push_back({r.method + ", " + r.measure,
                                    {{r.seconds_median, r.mtre_median, format("%.0f%% < 1 mm", 100.0 * r.success)}},
-                                   false});
+                                   false, true});
         plot.y_marks.push_back({0.5, "0.5 mm target"});
         plot.x_marks.push_back({0.5, "0.5 s target"});
         drr::report::write_svg_plot(o.svg, plot);

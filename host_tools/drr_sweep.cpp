@@ -90,7 +90,7 @@ std::vector<drr_pose> random_poses(const drr_search_space &s, int count, unsigne
 struct Contender {
     int view;
     int32_t method;
-    double ms = 0.0;                          // median over poses of each pose's median ms per DRR
+    double ms = 0.0;                              // median over poses of each pose's median ms per DRR
     std::vector<std::vector<float>> images = {};  // per pose, from the last round
 };
 
@@ -169,9 +169,10 @@ void write_csv(const std::string &path, const std::vector<Row> &rows) {
     if (!out) throw std::runtime_error(path + ": write failed");
 }
 
-// Error against time, one marker series per value type. The types of one sampling share their
-// error (to three digits) and nearly their time, so one label per sampling, at its rightmost
-// point, gives the sampling and every type's slab size; lines would only join timing noise.
+// Error against time, one curve per value type through its samplings in the order of slab size
+// (so the curve shows what a bigger slab buys: lower error at about the same time). The types of
+// one sampling share their error (to three digits) and nearly their time, so one label per
+// sampling, at its rightmost point, gives the sampling and every type's slab size.
 void write_plot(const std::string &path, const std::vector<Row> &rows, double siddon_ms, const std::string &title) {
     drr::report::PlotSpec plot;
     plot.title = title;
@@ -195,18 +196,22 @@ void write_plot(const std::string &path, const std::vector<Row> &rows, double si
         labels[k] += format(" %s %.0f", r.value_type.c_str(), r.slab_mib);
     }
     for (const char *type : {"f32", "f16", "u16"}) {
-        drr::report::PlotSeries series{std::string("light field, ") + type, {}, false};
+        drr::report::PlotSeries series{std::string("light field, ") + type, {}, true, false};
+        std::vector<const Row *> by_size;
         for (const Row &r : rows)
-            if (r.method == "lightfield" && r.value_type == type) {
-                std::string label;
-                for (std::size_t k = 0; k < rightmost.size(); ++k)
-                    if (rightmost[k] == &r) label = labels[k] + " MiB";
-                series.points.push_back({r.ms, r.rmse, label});
-            }
+            if (r.method == "lightfield" && r.value_type == type) by_size.push_back(&r);
+        std::stable_sort(by_size.begin(), by_size.end(),
+                         [](const Row *a, const Row *b) { return a->slab_mib < b->slab_mib; });
+        for (const Row *r : by_size) {
+            std::string label;
+            for (std::size_t k = 0; k < rightmost.size(); ++k)
+                if (rightmost[k] == r) label = labels[k] + " MiB";
+            series.points.push_back({r->ms, r->rmse, label});
+        }
         if (!series.points.empty()) plot.series.push_back(series);
     }
     for (const Row &r : rows)
-        if (r.method == "trilinear") plot.series.push_back({"trilinear", {{r.ms, r.rmse, "trilinear"}}, false});
+        if (r.method == "trilinear") plot.series.push_back({"trilinear", {{r.ms, r.rmse, "trilinear"}}, false, true});
     plot.x_marks.push_back({siddon_ms, format("Siddon (the reference) %.1f ms", siddon_ms)});
     plot.x_marks.push_back({3.0, "3 ms target"});
     drr::report::write_svg_plot(path, plot);
@@ -286,8 +291,8 @@ int run(const Options &o) {
                   "renders per pose; %s",
                   builder.ct.description.c_str(), o.view, v.cols, v.rows, o.poses, o.seed, threads,
                   threads == 1 ? "" : "s", o.repeats, drr::bench::describe_machine().c_str());
-    const std::string table = std::string("### Error against run time\n\n") + heading + "\n\n" +
-                              markdown_table(rows, siddon.ms);
+    const std::string table =
+        std::string("### Error against run time\n\n") + heading + "\n\n" + markdown_table(rows, siddon.ms);
     std::fputs(table.c_str(), stdout);
     if (!o.markdown.empty()) {
         std::ofstream out(o.markdown);
@@ -303,14 +308,19 @@ int run(const Options &o) {
 
 int main(int argc, char **argv) {
     Options o;
-    CLI::App app{"drr-sweep: error against run time of light-field DRRs over slab samplings and value types, with "
-                 "the Siddon and trilinear points beside them."};
+    CLI::App app{
+        "drr-sweep: error against run time of light-field DRRs over slab samplings and value types, with "
+        "the Siddon and trilinear points beside them."};
     app.add_option("--scene", o.scene, "scene file (JSON); without it, the default scene")->check(CLI::ExistingFile);
     app.add_option("--view", o.view, "view of the scene")->capture_default_str();
     app.add_option("--samplings", o.samplings, "FOCAL_MM/IMAGE_MM,...: slab samplings to build")->capture_default_str();
     app.add_option("--types", o.types, "value types: f32,f16,u16")->capture_default_str();
-    app.add_option("--poses", o.poses, "random poses in the search space")->capture_default_str()->check(CLI::Range(1, 10000));
-    app.add_option("--repeats", o.repeats, "renders per pose (median)")->capture_default_str()->check(CLI::Range(1, 1000));
+    app.add_option("--poses", o.poses, "random poses in the search space")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 10000));
+    app.add_option("--repeats", o.repeats, "renders per pose (median)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1000));
     app.add_option("--threads", o.threads, "worker threads (default: the scene's)")->check(CLI::Range(1, 256));
     app.add_option("--seed", o.seed, "seed of the random poses")->capture_default_str();
     app.add_option("--csv", o.csv, "also write the rows as CSV");

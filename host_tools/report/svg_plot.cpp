@@ -126,7 +126,8 @@ bool plottable(double value, bool log) {
 
 double to_axis_units(double value, bool log) { return log ? std::log10(value) : value; }
 
-// A series reduced to the points that can be drawn, sorted by x for its polyline.
+// A series reduced to the points that can be drawn, sorted by x for its polyline (unless the
+// caller's order is the curve).
 struct VisibleSeries {
     const PlotSeries *source;
     std::size_t index;  // position in PlotSpec::series; picks colour and shape
@@ -140,8 +141,9 @@ std::vector<VisibleSeries> visible_series(const PlotSpec &spec) {
         for (const PlotPoint &point : spec.series[i].points)
             if (plottable(point.x, spec.log_x) && plottable(point.y, spec.log_y)) visible.points.push_back(point);
         // Stable, so points with equal x keep the caller's order and the output stays deterministic.
-        std::stable_sort(visible.points.begin(), visible.points.end(),
-                         [](const PlotPoint &a, const PlotPoint &b) { return a.x < b.x; });
+        if (spec.series[i].sort_by_x)
+            std::stable_sort(visible.points.begin(), visible.points.end(),
+                             [](const PlotPoint &a, const PlotPoint &b) { return a.x < b.x; });
         result.push_back(std::move(visible));
     }
     return result;

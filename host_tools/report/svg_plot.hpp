@@ -19,6 +19,7 @@ struct PlotSeries {
     std::string name;  // shown in the legend
     std::vector<PlotPoint> points;
     bool connect = true;  // true: polyline through the points sorted by x; false: markers only
+    bool sort_by_x = true;  // with connect: false joins the points in the caller's order instead
 };
 
 struct PlotSpec {
