@@ -6,6 +6,7 @@
 #include <functional>
 #include <vector>
 
+#include "core/firmness.hpp"
 #include "core/optimizer.hpp"
 
 using namespace drr;
@@ -96,4 +97,44 @@ TEST_CASE("Search: undefined points never win, an undefined start is reported") 
     const SearchResult none = best_neighbour_search(nowhere, forever, origin, box, steps, 100);
     CHECK(none.stop == SearchStop::undefined_start);
     CHECK(none.evaluations == 1);
+}
+
+TEST_CASE("Firmness: a known Hessian, a flat cost, and fixed parameters") {
+    // cost = 1/2 x^T H x, tx and tz coupled so that (1, -1) / sqrt 2 is flat.
+    double h[6][6] = {};
+    for (int k = 0; k < 6; ++k) h[k][k] = 0.02;
+    h[3][3] = h[5][5] = h[3][5] = h[5][3] = 0.01;
+    const auto quadratic = [&h](const double *x, double *c) {
+        double sum = 0;
+        for (int i = 0; i < 6; ++i)
+            for (int j = 0; j < 6; ++j) sum += 0.5 * x[i] * h[i][j] * x[j];
+        *c = sum;
+        return true;
+    };
+    const double step[6] = {0.5, 0.5, 0.5, 1, 1, 1}, mm[6] = {1, 1, 1, 1, 1, 1};
+    const Firmness f = measure_firmness(quadratic, origin, 0.0, box, step, mm);
+    CHECK(f.evaluations == firmness_evaluations);
+    for (int k = 0; k < 6; ++k) CHECK(f.diagonal[k] == doctest::Approx(h[k][k]).epsilon(1e-9));
+    CHECK(f.weakest < 1e-12);
+    CHECK(f.weak == ((1u << 3) | (1u << 5)));
+    CHECK(std::abs(std::abs(f.weakest_direction[3]) - std::sqrt(0.5)) < 1e-9);
+    CHECK(f.weakest_direction[3] * f.weakest_direction[5] < 0.0);
+
+    // A flat cost holds nothing: every free parameter is weak.
+    const auto flat = [](const double *, double *c) {
+        *c = 1.0;
+        return true;
+    };
+    CHECK(measure_firmness(flat, origin, 1.0, box, step, mm).weak == 63u);
+
+    // Fixed parameters (lo == hi) are not probed and never weak; the others are measured as before.
+    PoseBounds fixed = box;
+    fixed.lo[0] = fixed.hi[0] = 0.0;
+    fixed.lo[4] = fixed.hi[4] = 0.0;
+    const Firmness g = measure_firmness(quadratic, origin, 0.0, fixed, step, mm);
+    CHECK(g.evaluations == 2 * 4 + 4 * 3 / 2);
+    CHECK(g.weak == ((1u << 3) | (1u << 5)));
+    CHECK(g.diagonal[0] == 0.0);
+    CHECK(g.diagonal[2] == doctest::Approx(0.02).epsilon(1e-9));
+    CHECK(measure_firmness(flat, origin, 1.0, fixed, step, mm).weak == (63u & ~((1u << 0) | (1u << 4))));
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "api_support.hpp"
@@ -153,11 +154,18 @@ TEST_CASE("Registration: the same pose and similarity, bit for bit, for 1 and 3 
     const std::vector<std::vector<float>> images = one.radiographs(truth);
     for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
         CAPTURE(measure);
-        const drr_register_result a = run(one, images, params(measure, 300));
-        const drr_register_result b = run(three, images, params(measure, 300));
+        // To convergence and through the firmness probes (NCC and GC).
+        const drr_register_result a = run(one, images, params(measure, 3000));
+        const drr_register_result b = run(three, images, params(measure, 3000));
+        CHECK(a.outcome == DRR_REGISTER_CONVERGED);
+        CHECK(a.probed == (measure != DRR_MEASURE_MUTUAL_INFORMATION));
         CHECK(std::memcmp(&a.pose, &b.pose, sizeof a.pose) == 0);
         CHECK(std::memcmp(&a.similarity, &b.similarity, sizeof a.similarity) == 0);
+        CHECK(std::memcmp(a.firmness, b.firmness, sizeof a.firmness) == 0);
+        CHECK(std::memcmp(a.weakest_direction, b.weakest_direction, sizeof a.weakest_direction) == 0);
+        CHECK(a.weak == b.weak);
         CHECK(a.evaluations == b.evaluations);
+        CHECK(a.drrs == b.drrs);
     }
 }
 
@@ -272,7 +280,90 @@ TEST_CASE("Registration says which parameters the views hold weakly: with one vi
     CHECK(both.weak == 0u);
     // A budget without room for the probes leaves them out.
     const drr_register_result tight = run(two, two.radiographs(truth), params(DRR_MEASURE_NCC, both.evaluations - 20));
+    CHECK(tight.outcome == DRR_REGISTER_CONVERGED);
     CHECK(tight.probed == 0);
     CHECK(tight.weak == 0u);
     CHECK(tight.evaluations <= both.evaluations - 20);
+}
+
+TEST_CASE("Registration refuses radiographs with NaN or infinite pixels, masked out or not") {
+    Setup s;
+    const std::vector<std::vector<float>> clean = s.radiographs(truth);
+    std::vector<uint8_t> mask(clean[1].size(), 1);
+    mask[100] = 0;
+    const uint8_t *masks[2] = {nullptr, mask.data()};
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()})
+        for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION})
+            for (bool masked : {false, true}) {
+                CAPTURE(measure);
+                CAPTURE(masked);
+                std::vector<std::vector<float>> images = clean;
+                images[1][100] = bad;
+                const float *radiographs[2] = {images[0].data(), images[1].data()};
+                drr_register_params p = params(measure);
+                if (masked) p.masks = masks;
+                drr_register_result r;
+                std::memset(&r, 0x5a, sizeof r);
+                const drr_register_result before = r;
+                CHECK(drr_register(s.mem.ctx, radiographs, &p, &identity, &r) == DRR_ERR_NOT_FINITE);
+                CHECK(std::memcmp(&r, &before, sizeof r) == 0);
+            }
+}
+
+TEST_CASE("Registration: fixed parameters are neither at a bound nor weak, and every probe is counted") {
+    Setup s;
+    const drr_pose shifted = {0, 0, 0, 2.29, -1.71, 1.13};
+    const std::vector<std::vector<float>> images = s.radiographs(shifted);
+    drr_register_params p = params(DRR_MEASURE_NCC);
+    for (int k = 0; k < 3; ++k) p.search.lo[k] = p.search.hi[k] = 0.0;  // rotations fixed
+    const drr_register_result r = run(s, images, p);
+    CHECK(r.outcome == DRR_REGISTER_CONVERGED);
+    CHECK(r.at_bound == 0u);
+    REQUIRE(r.probed == 1);
+    CHECK((r.weak & 7u) == 0u);
+    CHECK(r.drrs == 2 * r.evaluations);  // fewer probes than 27: only those made count
+    for (int k = 3; k < 6; ++k) CHECK(pose_error(r.pose, shifted, k) < 0.1);
+}
+
+TEST_CASE(
+    "Registration: the firmness probes respect the time budget, bounds must be renderable poses, the clock must tell "
+    "the time") {
+    Setup s;
+    const std::vector<std::vector<float>> images = s.radiographs(truth);
+    // A clock that advances one second per reading, counted.
+    struct Ticks {
+        double now = 0;
+        int reads = 0;
+        static double read(void *self) {
+            auto *t = static_cast<Ticks *>(self);
+            ++t->reads;
+            return t->now += 1.0;
+        }
+    };
+    Ticks free_run;
+    drr_register_params p = params(DRR_MEASURE_NCC);
+    p.max_seconds = 1e9;
+    p.clock = &Ticks::read;
+    p.clock_user = &free_run;
+    const drr_register_result unhurried = run(s, images, p);
+    REQUIRE(unhurried.probed == 1);
+    // Readings: the start, one per round, one before the probes, the end.
+    const int rounds = free_run.reads - 3;
+    Ticks tight;
+    p.clock_user = &tight;
+    p.max_seconds = rounds + 0.5;  // enough for the rounds, not for the probes after them
+    const drr_register_result hurried = run(s, images, p);
+    CHECK(hurried.outcome == DRR_REGISTER_CONVERGED);
+    CHECK(hurried.probed == 0);
+    CHECK(hurried.evaluations == unhurried.evaluations - 27);
+
+    p = params(DRR_MEASURE_NCC);
+    p.search.hi[3] = 1e7;  // beyond DRR_MAX_COORDINATE_MM
+    const float *radiographs[2] = {images[0].data(), images[1].data()};
+    drr_register_result r;
+    CHECK(drr_register(s.mem.ctx, radiographs, &p, &identity, &r) == DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.max_seconds = 1.0;
+    p.clock = [](void *) { return std::numeric_limits<double>::quiet_NaN(); };
+    CHECK(drr_register(s.mem.ctx, radiographs, &p, &identity, &r) == DRR_ERR_NOT_FINITE);
 }

@@ -123,13 +123,12 @@ TEST_CASE("Similarity: the mask leaves pixels out") {
     const std::vector<float> a = smooth_image(cols, rows);
     std::vector<float> b = a;
     std::vector<std::uint8_t> mask(a.size(), 1);
-    // A corrupted corner (a collimator edge, say), masked out with a margin for the Sobel neighbours.
+    // A corrupted corner (a collimator edge, say), masked out exactly: gradient correlation leaves
+    // out the pixels whose Sobel stencil reaches into it by itself.
     for (int y = 0; y < 10; ++y)
         for (int x = 0; x < 10; ++x) {
             b[std::size_t(y) * cols + x] = 50.0f * float((x * 7 + y * 3) % 5);
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx)
-                    if (y + dy >= 0 && x + dx >= 0) mask[std::size_t(y + dy) * cols + (x + dx)] = 0;
+            mask[std::size_t(y) * cols + x] = 0;
         }
     for (Measure m : all_measures) {
         CAPTURE(int(m));
@@ -167,8 +166,11 @@ TEST_CASE("Similarity: the same bits for 1, 2 and 3 threads") {
     const std::vector<float> a = smooth_image(cols, rows);
     std::vector<float> b = smooth_image(cols, rows, 1.5);
     for (float &x : b) x += noise(rng);
+    // A mask with a hole and a ragged edge: it cuts bands and Sobel stencils alike.
     std::vector<std::uint8_t> mask(a.size(), 1);
-    for (std::size_t i = 0; i < mask.size(); i += 7) mask[i] = 0;
+    for (int y = 0; y < rows; ++y)
+        for (int x = 0; x < cols; ++x)
+            if ((x >= 10 && x < 22 && y >= 30 && y < 61) || x > 45 + (y % 5)) mask[std::size_t(y) * cols + x] = 0;
     for (Measure m : all_measures) {
         CAPTURE(int(m));
         const double one = measure(m, a, b, cols, rows, 1, &mask, 64);
@@ -177,4 +179,53 @@ TEST_CASE("Similarity: the same bits for 1, 2 and 3 threads") {
             CHECK(std::memcmp(&one, &many, sizeof one) == 0);
         }
     }
+}
+
+TEST_CASE("Similarity: gradient correlation keeps its precision under a steep intensity ramp") {
+    // Derivatives with a large mean and a tiny spread (a ramp of 1000 per pixel plus texture of a
+    // few float ulps): raw moments would cancel it all away. The reference is the two-pass
+    // correlation in long double of the same Sobel derivatives.
+    const int cols = 4000, rows = 3;
+    std::vector<float> a(std::size_t(cols) * rows), b(a.size());
+    std::mt19937 rng(9);
+    std::uniform_int_distribution<int> ulps(0, 4);
+    for (std::vector<float> *image : {&a, &b})
+        for (int y = 0; y < rows; ++y)
+            for (int x = 0; x < cols; ++x) {
+                float v = 1000.0f * float(x);
+                for (int k = ulps(rng); k > 0; --k) v = std::nextafter(v, 1e30f);
+                (*image)[std::size_t(y) * cols + x] = v;
+            }
+    // Row 1 is the only interior row: the Sobel x and y derivatives there, in long double.
+    const auto derivative = [&](const std::vector<float> &p, int x, bool along_x) {
+        const auto at = [&](int xx, int yy) { return (long double)p[std::size_t(yy) * cols + xx]; };
+        if (along_x)
+            return (at(x + 1, 0) + 2 * at(x + 1, 1) + at(x + 1, 2)) - (at(x - 1, 0) + 2 * at(x - 1, 1) + at(x - 1, 2));
+        return (at(x - 1, 2) + 2 * at(x, 2) + at(x + 1, 2)) - (at(x - 1, 0) + 2 * at(x, 0) + at(x + 1, 0));
+    };
+    const auto correlation = [&](bool along_x) {
+        long double ma = 0, mb = 0;
+        for (int x = 1; x < cols - 1; ++x) ma += derivative(a, x, along_x), mb += derivative(b, x, along_x);
+        ma /= cols - 2;
+        mb /= cols - 2;
+        long double ab = 0, aa = 0, bb = 0;
+        for (int x = 1; x < cols - 1; ++x) {
+            const long double da = derivative(a, x, along_x) - ma, db = derivative(b, x, along_x) - mb;
+            ab += da * db;
+            aa += da * da;
+            bb += db * db;
+        }
+        return double(ab / std::sqrt(aa * bb));
+    };
+    const double expected = 0.5 * (correlation(true) + correlation(false));
+    Workspace w(rows, 1, 0);
+    double value = 0;
+    REQUIRE(
+        similarity(Measure::gradient_correlation, ImagePair{a.data(), b.data(), nullptr, cols, rows}, w.ws, 1, &value));
+    CHECK(value == doctest::Approx(expected).epsilon(1e-9));
+    // With a mask (the means then come from a first pass) the same.
+    const std::vector<std::uint8_t> all(a.size(), 1);
+    REQUIRE(similarity(Measure::gradient_correlation, ImagePair{a.data(), b.data(), all.data(), cols, rows}, w.ws, 1,
+                       &value));
+    CHECK(value == doctest::Approx(expected).epsilon(1e-9));
 }

@@ -26,6 +26,11 @@ Status check_register_params(const RegisterParams &p) {
         if (!(p.bounds.lo[k] <= p.bounds.hi[k])) return Status::argument;
         if (!(p.steps.final[k] > 0.0) || !(p.steps.initial[k] >= p.steps.final[k])) return Status::argument;
     }
+    // The bounds are poses the search may try: within the limits drr_render() takes.
+    for (const double *x : {p.bounds.lo, p.bounds.hi}) {
+        const Status status = check_pose(pose_of(x));
+        if (status != Status::ok) return status;
+    }
     if (p.max_evaluations < 1) return Status::argument;
     if (!std::isfinite(p.max_seconds)) return Status::not_finite;
     if (p.max_seconds < 0.0 || (p.max_seconds > 0.0 && p.clock == nullptr)) return Status::argument;
@@ -61,6 +66,13 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
         if (!view_is_set(v)) return Status::state;
         if (p.method == Method::lightfield && slabs()[v].state != SlabSlot::State::attached) return Status::state;
     }
+    // Every pixel finite, masked out or not (a Sobel stencil reads past its pixel): a NaN would
+    // turn a similarity, or a histogram bin, into garbage.
+    for (int v = 0; v < p.views; ++v) {
+        const std::size_t pixels = std::size_t(views()[v].cols) * std::size_t(views()[v].rows);
+        for (std::size_t i = 0; i < pixels; ++i)
+            if (!std::isfinite(p.radiographs[v][i])) return Status::not_finite;
+    }
 
     SimilarityWorkspace ws;
     ws.band_sums = reinterpret_cast<double *>(reinterpret_cast<char *>(this) + layout_.band_sums);
@@ -73,6 +85,7 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
         return ImagePair{drr, p.radiographs[v], p.masks ? p.masks[v] : nullptr, view.cols, view.rows};
     };
     const double started = p.clock ? p.clock(p.clock_user) : 0.0;
+    if (!std::isfinite(started)) return Status::not_finite;  // a clock that cannot tell the time
     RegisterResult result;
 
     // A radiograph without contrast (blank, saturated) matches every pose alike.
@@ -107,7 +120,8 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
                                         start.tx_mm,  start.ty_mm,  start.tz_mm};
     const SearchResult found = best_neighbour_search(cost, keep_going, x0, p.bounds, p.steps, p.max_evaluations);
 
-    result.pose = pose_of(found.x);
+    // A start without a defined cost leaves the pose as the caller gave it.
+    result.pose = found.stop == SearchStop::undefined_start ? start : pose_of(found.x);
     result.evaluations = found.evaluations;
     for (int k = 0; k < pose_parameters; ++k)
         if (found.at_bound[k]) result.at_bound |= 1u << k;
@@ -120,8 +134,10 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
             break;
     }
     result.similarity = found.stop == SearchStop::undefined_start ? 0.0 : -found.cost;
-    // Only after convergence: a spent time budget must not be overrun by the probes.
-    if (found.stop == SearchStop::converged && found.evaluations + firmness_evaluations <= p.max_evaluations) {
+    // Only after convergence, with room in both budgets. Not for mutual information: a binned
+    // measure is not smooth at the probes' scale, its curvatures would be noise.
+    if (found.stop == SearchStop::converged && found.evaluations + firmness_evaluations <= p.max_evaluations &&
+        p.measure != Measure::mutual_information && keep_going()) {
         double step[pose_parameters], mm_per_unit[pose_parameters];
         for (int k = 0; k < pose_parameters; ++k) {
             // Small probes (0.25 mm, 0.125 degrees by default): the cost is quadratic only well
@@ -130,7 +146,7 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
             mm_per_unit[k] = k < 3 ? tissue_radius_mm() * (M_PI / 180.0) : 1.0;
         }
         const Firmness firm = measure_firmness(cost, found.x, found.cost, p.bounds, step, mm_per_unit);
-        result.evaluations += firmness_evaluations;
+        result.evaluations += firm.evaluations;
         result.probed = true;
         for (int k = 0; k < pose_parameters; ++k) {
             result.firmness[k] = firm.diagonal[k];

@@ -13,7 +13,7 @@
 
 namespace drr {
 
-// Evaluations measure_firmness() makes: two per parameter and one per pair.
+// Evaluations measure_firmness() makes at most: two per parameter and one per pair.
 inline constexpr int firmness_evaluations = 2 * pose_parameters + pose_parameters * (pose_parameters - 1) / 2;
 
 // A direction whose curvature is below this fraction of the largest is weakly constrained: the
@@ -30,11 +30,14 @@ struct Firmness {
     double weakest;                             // smallest curvature over all directions, per mm^2 (>= 0)
     double weakest_direction[pose_parameters];  // its unit direction, in mm (rotations at the radius)
     std::uint32_t weak;                         // bit k: parameter k takes part in a weak direction
+    int evaluations;                            // of the cost, as made
 };
 
 // x0 with cost f0 (lower is better), probes `step` away along each parameter (the other way at a
 // bound), mm_per_unit[k] the displacement one unit of parameter k gives a typical tissue point.
-// A probe without a defined cost makes that parameter's curvature 0 (weak).
+// A probe without a defined cost makes that parameter's curvature 0 (weak). Parameters the box
+// fixes (lo == hi) are not probed, not weak, and take no part in the directions; when no free
+// parameter is held at all (a flat cost), every free one is weak.
 template <typename Cost>
 Firmness measure_firmness(Cost &cost, const double x0[pose_parameters], double f0, const PoseBounds &box,
                           const double step[pose_parameters], const double mm_per_unit[pose_parameters]) {
@@ -42,8 +45,10 @@ Firmness measure_firmness(Cost &cost, const double x0[pose_parameters], double f
     // Per parameter: the primary offset (+step, or -step against the upper bound) and the second
     // one (the other side, or twice the primary against both bounds), both clamped into the box.
     double first[pose_parameters], second[pose_parameters], f_first[pose_parameters], f_second[pose_parameters];
-    bool defined[pose_parameters];
+    bool defined[pose_parameters], free[pose_parameters];
+    int evaluations = 0;
     const auto at = [&](int k, double offset, int j, double offset_j, double *c) {
+        ++evaluations;
         double x[pose_parameters];
         for (int i = 0; i < pose_parameters; ++i) x[i] = x0[i];
         x[k] += offset;
@@ -51,6 +56,9 @@ Firmness measure_firmness(Cost &cost, const double x0[pose_parameters], double f
         return cost(x, c);
     };
     for (int k = 0; k < pose_parameters; ++k) {
+        free[k] = box.lo[k] < box.hi[k];
+        defined[k] = false;
+        if (!free[k]) continue;
         first[k] = x0[k] + step[k] <= box.hi[k] ? step[k] : -step[k];
         second[k] = x0[k] - first[k] >= box.lo[k] && x0[k] - first[k] <= box.hi[k] ? -first[k] : 2.0 * first[k];
         if (x0[k] + second[k] > box.hi[k] || x0[k] + second[k] < box.lo[k] || x0[k] + first[k] < box.lo[k])
@@ -78,19 +86,28 @@ Firmness measure_firmness(Cost &cost, const double x0[pose_parameters], double f
         for (int j = 0; j < pose_parameters; ++j) h(k, j) /= mm_per_unit[k] * mm_per_unit[j];
 
     Firmness out{};
-    for (int k = 0; k < pose_parameters; ++k) out.diagonal[k] = defined[k] ? std::fmax(0.0, h(k, k)) : 0.0;
+    out.evaluations = evaluations;
+    double firmest_diagonal = 0.0;
+    for (int k = 0; k < pose_parameters; ++k) {
+        out.diagonal[k] = defined[k] ? std::fmax(0.0, h(k, k)) : 0.0;
+        firmest_diagonal = std::fmax(firmest_diagonal, out.diagonal[k]);
+    }
+    // A fixed parameter stands apart, as firm as the firmest free one: it is never the weakest.
+    for (int k = 0; k < pose_parameters; ++k)
+        if (!free[k]) h(k, k) = firmest_diagonal;
     const Eigen::SelfAdjointEigenSolver<Matrix6> eigen(h);
     const auto &values = eigen.eigenvalues();  // ascending
     const double largest = values(pose_parameters - 1);
     out.weakest = std::fmax(0.0, values(0));
     for (int k = 0; k < pose_parameters; ++k) out.weakest_direction[k] = eigen.eigenvectors()(k, 0);
     for (int i = 0; i < pose_parameters; ++i) {
-        if (!(values(i) < weak_fraction * largest)) continue;
+        if (largest > 0.0 && !(values(i) < weak_fraction * largest)) continue;
         for (int k = 0; k < pose_parameters; ++k)
-            if (std::abs(eigen.eigenvectors()(k, i)) >= weak_component) out.weak |= 1u << k;
+            if (free[k] && (!(largest > 0.0) || std::abs(eigen.eigenvectors()(k, i)) >= weak_component))
+                out.weak |= 1u << k;
     }
     for (int k = 0; k < pose_parameters; ++k)
-        if (!defined[k]) out.weak |= 1u << k;
+        if (free[k] && !defined[k]) out.weak |= 1u << k;
     return out;
 }
 

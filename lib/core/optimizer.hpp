@@ -33,7 +33,7 @@ struct SearchResult {
     double cost;
     int evaluations;
     SearchStop stop;
-    bool at_bound[pose_parameters];  // the parameter ended on a bound of the box
+    bool at_bound[pose_parameters];  // the parameter ended on a bound of the box (never a fixed one, lo == hi)
 };
 
 // cost(const double x[6], double *out) -> bool: false when the cost is undefined there (such
@@ -95,7 +95,9 @@ SearchResult best_neighbour_search(Cost cost, KeepGoing keep_going, const double
             }
         }
     }
-    for (int k = 0; k < pose_parameters; ++k) r.at_bound[k] = r.x[k] <= box.lo[k] || r.x[k] >= box.hi[k];
+    // A parameter the caller fixed (lo == hi) is where it was told to be, not stopped by a bound.
+    for (int k = 0; k < pose_parameters; ++k)
+        r.at_bound[k] = box.lo[k] < box.hi[k] && (r.x[k] <= box.lo[k] || r.x[k] >= box.hi[k]);
     return r;
 }
 

@@ -92,41 +92,85 @@ inline void sobel(const float *p, int cols, int x, int y, double *gx, double *gy
           (double(up[x - 1]) + 2.0 * double(up[x]) + double(up[x + 1]));
 }
 
+// Whether the Sobel stencil at interior pixel (x, y) reads only pixels in the mask.
+inline bool stencil_counts(const ImagePair &im, int x, int y) {
+    if (im.mask == nullptr) return true;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            if (im.mask[std::size_t(y + dy) * std::size_t(im.cols) + std::size_t(x + dx)] == 0) return false;
+    return true;
+}
+
+// Sums of the Sobel derivatives of `p` over all interior pixels, from its border alone: a
+// difference summed along a row (or column) telescopes, Sum_x (p[x + 1] - p[x - 1]) =
+// p[c - 1] + p[c - 2] - p[0] - p[1]. O(rows + cols), in a fixed order.
+void sobel_sums(const float *p, int cols, int rows, double *sum_x, double *sum_y) {
+    const auto at = [p, cols](int x, int y) { return double(p[std::size_t(y) * std::size_t(cols) + std::size_t(x)]); };
+    const double weight[3] = {1.0, 2.0, 1.0};
+    double sx = 0.0, sy = 0.0;
+    for (int y = 1; y < rows - 1; ++y)
+        for (int d = -1; d <= 1; ++d)
+            sx += weight[d + 1] * (at(cols - 1, y + d) + at(cols - 2, y + d) - at(0, y + d) - at(1, y + d));
+    for (int x = 1; x < cols - 1; ++x)
+        for (int d = -1; d <= 1; ++d)
+            sy += weight[d + 1] * (at(x + d, rows - 1) + at(x + d, rows - 2) - at(x + d, 0) - at(x + d, 1));
+    *sum_x = sx;
+    *sum_y = sy;
+}
+
 // Gradient correlation: the mean of the correlations of the x and of the y derivatives, over the
-// interior pixels in the mask (the border has no Sobel neighbourhood). One pass of raw moments,
-// unlike NCC: a derivative has no offset to cancel (Sobel removes any constant), so its mean is
-// small against its spread and the raw sums lose nothing; one pass computes the Sobel sums once.
+// interior pixels whose whole Sobel stencil is in the mask. Centred sums, as for NCC: a
+// derivative can carry a large mean too (an intensity ramp: heel effect, wedge, body edge). The
+// means come from a first pass with a mask, and without one from the border alone (telescoping),
+// so that an unmasked image costs one pass over its pixels.
 bool gradient_correlation(const ImagePair &im, const SimilarityWorkspace &ws, int threads, double *value) {
     if (im.cols < 3 || im.rows < 3) return false;
-    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+    const auto each = [&](int r0, int r1, auto use) {
         for (int y = std::max(r0, 1); y < std::min(r1, im.rows - 1); ++y)
             for (int x = 1; x < im.cols - 1; ++x) {
-                if (!counts(im, std::size_t(y) * std::size_t(im.cols) + std::size_t(x))) continue;
-                double ax, ay, bx, by;
-                sobel(im.a, im.cols, x, y, &ax, &ay);
-                sobel(im.b, im.cols, x, y, &bx, &by);
-                s[0] += 1.0;
-                s[1] += ax;
-                s[2] += bx;
-                s[3] += ax * bx;
-                s[4] += ax * ax;
-                s[5] += bx * bx;
-                s[6] += ay;
-                s[7] += by;
-                s[8] += ay * by;
-                s[9] += ay * ay;
-                s[10] += by * by;
+                if (!stencil_counts(im, x, y)) continue;
+                double g[4];
+                sobel(im.a, im.cols, x, y, &g[0], &g[1]);
+                sobel(im.b, im.cols, x, y, &g[2], &g[3]);
+                use(g);
             }
-    });
-    double t[11];
-    add_bands(ws.band_sums, im.rows, 11, t);
-    const double n = t[0];
+    };
+    double n, mean[4];
+    if (im.mask == nullptr) {
+        n = double(im.cols - 2) * double(im.rows - 2);
+        double sums[4];
+        sobel_sums(im.a, im.cols, im.rows, &sums[0], &sums[1]);
+        sobel_sums(im.b, im.cols, im.rows, &sums[2], &sums[3]);
+        for (int k = 0; k < 4; ++k) mean[k] = sums[k] / n;
+    } else {
+        for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+            each(r0, r1, [s](const double *g) {
+                s[0] += 1.0;
+                for (int k = 0; k < 4; ++k) s[1 + k] += g[k];
+            });
+        });
+        double first[5];
+        add_bands(ws.band_sums, im.rows, 5, first);
+        n = first[0];
+        for (int k = 0; k < 4; ++k) mean[k] = n > 0.0 ? first[1 + k] / n : 0.0;
+    }
     if (n < 2.0) return false;
-    // Centred sums from the raw ones: sum (a - mean a)(b - mean b) = sum ab - sum a sum b / n.
-    const auto centred = [n](double ab, double a, double b) { return ab - a * b / n; };
+    for_bands(im.rows, threads, ws.band_sums, [&](int, int r0, int r1, double *s) {
+        each(r0, r1, [s, &mean](const double *g) {
+            const double ax = g[0] - mean[0], ay = g[1] - mean[1], bx = g[2] - mean[2], by = g[3] - mean[3];
+            s[0] += ax * bx;
+            s[1] += ax * ax;
+            s[2] += bx * bx;
+            s[3] += ay * by;
+            s[4] += ay * ay;
+            s[5] += by * by;
+        });
+    });
+    double second[6];
+    add_bands(ws.band_sums, im.rows, 6, second);
     double along_x, along_y;
-    if (!correlation(centred(t[3], t[1], t[2]), centred(t[4], t[1], t[1]), centred(t[5], t[2], t[2]), &along_x) ||
-        !correlation(centred(t[8], t[6], t[7]), centred(t[9], t[6], t[6]), centred(t[10], t[7], t[7]), &along_y))
+    if (!correlation(second[0], second[1], second[2], &along_x) ||
+        !correlation(second[3], second[4], second[5], &along_y))
         return false;
     *value = 0.5 * (along_x + along_y);
     return true;
@@ -163,7 +207,9 @@ bool mutual_information(const ImagePair &im, const SimilarityWorkspace &ws, int 
     }
     if (n < 2.0 || !(high_a > low_a) || !(high_b > low_b)) return false;
     const double per_a = double(bins) / (high_a - low_a), per_b = double(bins) / (high_b - low_b);
-    const auto bin = [bins](double t) { return std::min(bins - 1, int(t)); };
+    // Values are finite (the caller checks), so t is in [0, bins]; the guard keeps a NaN that
+    // slipped through out of the conversion, which would index anywhere.
+    const auto bin = [bins](double t) { return t >= 0.0 ? std::min(bins - 1, int(std::min(t, double(bins)))) : 0; };
     const std::size_t cells = std::size_t(bins) * std::size_t(bins);
     const int team = threads <= 1 ? 1 : threads;
     std::memset(ws.histograms, 0, std::size_t(team) * cells * sizeof(std::uint32_t));

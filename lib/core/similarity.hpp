@@ -21,7 +21,8 @@ inline constexpr int max_histogram_bins = 256;
 struct ImagePair {
     const float *a = nullptr;
     const float *b = nullptr;
-    const std::uint8_t *mask = nullptr;  // nullptr: every pixel
+    const std::uint8_t *mask = nullptr;  // nullptr: every pixel; gradient correlation counts a pixel
+                                         // only when its whole 3 x 3 Sobel stencil is in the mask
     int cols = 0;
     int rows = 0;
 };
@@ -34,7 +35,7 @@ struct SimilarityWorkspace {
     int bins = 0;
 };
 
-inline constexpr int similarity_band_values = 12;
+inline constexpr int similarity_band_values = 8;
 
 // Bytes of band sums for images of up to max_rows rows, and of histograms for `threads` threads.
 std::size_t similarity_band_bytes(int max_rows);

@@ -432,7 +432,8 @@ typedef struct drr_register_params {
                                        field needs each view's slab attached) */
     int32_t views;                  /* in: register views 0..views-1, 1..max_views */
     const uint8_t *const *masks;    /* in: NULL, or per view NULL or cols*rows bytes (nonzero: the pixel
-                                       counts); borrowed for the call */
+                                       counts; gradient correlation counts a pixel only when its whole
+                                       3x3 Sobel stencil does); borrowed for the call */
     drr_search_space search;        /* in: bounds of the pose, lo <= hi, finite */
     double initial_step[6];         /* in: first step per parameter (degrees, mm), >= final_step */
     double final_step[6];           /* in: done when every step is below this, > 0 */
@@ -452,7 +453,8 @@ typedef struct drr_register_result {
     double seconds;       /* by the caller's clock; 0 without one */
     int32_t outcome;      /* DRR_REGISTER_* */
     uint32_t at_bound;    /* bit k: parameter k (rx, ry, rz, tx, ty, tz) ended on a bound */
-    int32_t probed;       /* 1 when the search converged with room in the budget for 27 more
+    int32_t probed;       /* 1 when the search converged (not with mutual information, whose binned
+                             cost is not smooth at this scale) with room in the budgets for 27 more
                              evaluations (the cost's Hessian by finite differences, probes
                              initial_step / 16 away), which measured what follows; else 0 and they are 0 */
     double firmness[6];   /* how firmly the radiographs hold each parameter: the cost's curvature
@@ -464,16 +466,20 @@ typedef struct drr_register_result {
                                      translation along the beam: a mix of tx and tz, say) */
     uint32_t weak;        /* bit k: parameter k takes part (component >= 0.3) in a direction held
                              less than 1/25 as firmly as the firmest one: known at least 5 times
-                             less precisely */
+                             less precisely. Fixed parameters (lo == hi) are never weak nor at a
+                             bound. */
 } drr_register_result;
 
 /*
- * Registers the CT against `radiographs` (per view, cols*rows floats in the DRR's pixel order,
- * borrowed for the call) starting from `start`. Needs DRR_FEATURE_REGISTRATION and the method's
+ * Registers the CT against `radiographs` (per view, cols*rows finite floats in the DRR's pixel
+ * order, masked-out pixels included, else DRR_ERR_NOT_FINITE; borrowed for the call) starting
+ * from `start`. The search bounds must be poses drr_render() takes (DRR_ERR_ARGUMENT); a clock
+ * whose first reading is not finite is DRR_ERR_NOT_FINITE. Needs DRR_FEATURE_REGISTRATION and the method's
  * feature (DRR_ERR_UNSUPPORTED), mutual information needs histogram_bins; the volume and views
  * set (DRR_ERR_STATE). `out` is written on DRR_OK only; a degenerate input is DRR_OK with outcome
  * DRR_REGISTER_DEGENERATE. Cost: at most max_evaluations * views DRRs and as many similarity
- * evaluations (the firmness probes included); no allocation.
+ * evaluations (the firmness probes included), plus one similarity per view that checks the
+ * radiograph's contrast; no allocation.
  */
 DRR_NODISCARD drr_status drr_register(drr_context *ctx, const float *const radiographs[],
                                       const drr_register_params *params, const drr_pose *start,
