@@ -229,3 +229,16 @@ TEST_CASE("Similarity: gradient correlation keeps its precision under a steep in
                        &value));
     CHECK(value == doctest::Approx(expected).epsilon(1e-9));
 }
+
+TEST_CASE("Similarity: one hot pixel does not squeeze mutual information's bins") {
+    // Bins spanning min..max would put every pixel but the hot one (a flat-panel defect) into the
+    // lowest bin; the 0.5-99.5 percentile range leaves the measure as it was.
+    const int cols = 64, rows = 48;
+    const std::vector<float> a = smooth_image(cols, rows);
+    std::vector<float> hot = a;
+    hot[std::size_t(20) * cols + 30] = 1.0e4f;
+    const double clean = measure(Measure::mutual_information, a, a, cols, rows);
+    const double with_hot = measure(Measure::mutual_information, a, hot, cols, rows);
+    CHECK(with_hot > 0.95 * clean);
+    CHECK(with_hot <= clean + 1e-12);
+}

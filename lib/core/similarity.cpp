@@ -206,12 +206,60 @@ bool mutual_information(const ImagePair &im, const SimilarityWorkspace &ws, int 
         high_b = std::max(high_b, s[4]);
     }
     if (n < 2.0 || !(high_a > low_a) || !(high_b > low_b)) return false;
-    const double per_a = double(bins) / (high_a - low_a), per_b = double(bins) / (high_b - low_b);
-    // Values are finite (the caller checks), so t is in [0, bins]; the guard keeps a NaN that
+    // Values are finite (the caller checks), so t is in [0, count]; the guard keeps a NaN that
     // slipped through out of the conversion, which would index anywhere.
-    const auto bin = [bins](double t) { return t >= 0.0 ? std::min(bins - 1, int(std::min(t, double(bins)))) : 0; };
+    const auto bin_of = [](double t, int count) {
+        return t >= 0.0 ? std::min(count - 1, int(std::min(t, double(count)))) : 0;
+    };
     const std::size_t cells = std::size_t(bins) * std::size_t(bins);
     const int team = threads <= 1 ? 1 : threads;
+
+    // The bins span each image's 0.5 to 99.5 percentile, not its min to max: one hot or dead
+    // detector pixel would otherwise squeeze every other pixel into a few bins. The percentiles
+    // come from fine histograms of bins^2 / 2 cells per image (integer counts, in the same
+    // memory), refined while the range found covers under a quarter of the cells (an outlier
+    // far out), at most 3 times: a bounded number of passes.
+    const int fine = int(cells / 2);
+    const auto refine = [&](double *la, double *ha, double *lb, double *hb) {
+        std::memset(ws.histograms, 0, std::size_t(team) * cells * sizeof(std::uint32_t));
+        const double fine_a = double(fine) / (*ha - *la), fine_b = double(fine) / (*hb - *lb);
+        const double from_a = *la, from_b = *lb;
+        for_bands(im.rows, threads, ws.band_sums, [&](int thread, int r0, int r1, double *) {
+            std::uint32_t *h = ws.histograms + std::size_t(thread) * cells;
+            for (int y = r0; y < r1; ++y)
+                for (int x = 0; x < im.cols; ++x) {
+                    const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
+                    if (!counts(im, at)) continue;
+                    ++h[bin_of((double(im.a[at]) - from_a) * fine_a, fine)];
+                    ++h[std::size_t(fine) + std::size_t(bin_of((double(im.b[at]) - from_b) * fine_b, fine))];
+                }
+        });
+        for (int t = 1; t < team; ++t)
+            for (std::size_t c = 0; c < std::size_t(2 * fine); ++c)
+                ws.histograms[c] += ws.histograms[std::size_t(t) * cells + c];
+        // Narrows [low, high] to the cells holding the middle 99% of the counts; true when that
+        // is a quarter of the cells or more (fine enough).
+        const auto narrow = [&](const std::uint32_t *h, double *low, double *high) {
+            const double width = (*high - *low) / double(fine), tail = 0.005 * n;
+            double below = 0.0, above = 0.0;
+            int first = 0, last = fine - 1;
+            while (first < fine - 1 && below + h[first] <= tail) below += h[first++];
+            while (last > first && above + h[last] <= tail) above += h[last--];
+            const double from = *low;
+            *low = from + double(first) * width;
+            *high = from + double(last + 1) * width;
+            return last - first + 1 >= fine / 4;
+        };
+        const bool a_done = narrow(ws.histograms, la, ha);
+        const bool b_done = narrow(ws.histograms + fine, lb, hb);
+        return a_done && b_done;
+    };
+    for (int level = 0; level < 3; ++level)
+        if (refine(&low_a, &high_a, &low_b, &high_b) || !(high_a > low_a) || !(high_b > low_b)) break;
+    if (!(high_a > low_a) || !(high_b > low_b)) return false;
+    const double per_a = double(bins) / (high_a - low_a), per_b = double(bins) / (high_b - low_b);
+    // Values beyond the percentiles go to the end bins.
+    const auto bin = [bins, &bin_of](double t) { return bin_of(t, bins); };
     std::memset(ws.histograms, 0, std::size_t(team) * cells * sizeof(std::uint32_t));
     for_bands(im.rows, threads, ws.band_sums, [&](int thread, int r0, int r1, double *) {
         std::uint32_t *h = ws.histograms + std::size_t(thread) * cells;
