@@ -242,3 +242,24 @@ TEST_CASE("Similarity: one hot pixel does not squeeze mutual information's bins"
     CHECK(with_hot > 0.95 * clean);
     CHECK(with_hot <= clean + 1e-12);
 }
+
+TEST_CASE("Similarity: gradient correlation from precomputed radiograph derivatives matches the direct one") {
+    const int cols = 53, rows = 41;
+    const std::vector<float> a = smooth_image(cols, rows), b = smooth_image(cols, rows, 2.5);
+    std::vector<float> derivatives(2 * a.size());
+    sobel_image(b.data(), cols, rows, derivatives.data(), derivatives.data() + b.size());
+    std::vector<std::uint8_t> mask(a.size(), 1);
+    for (int x = 0; x < 12; ++x) mask[std::size_t(20) * cols + x] = 0;
+    const std::vector<std::uint8_t> *masks[2] = {nullptr, &mask};
+    for (const std::vector<std::uint8_t> *m : masks) {
+        Workspace w(rows, 2, 0);
+        ImagePair pair{a.data(), b.data(), m ? m->data() : nullptr, cols, rows};
+        double direct = 0, cached = 0;
+        REQUIRE(similarity(Measure::gradient_correlation, pair, w.ws, 2, &direct));
+        pair.b_gradients = derivatives.data();
+        REQUIRE(similarity(Measure::gradient_correlation, pair, w.ws, 2, &cached));
+        // The cache holds the derivatives as floats: equal to float rounding.
+        CHECK(cached == doctest::Approx(direct).epsilon(1e-6));
+        CHECK(direct < 0.999);  // the images differ: the test compares something
+    }
+}

@@ -80,9 +80,22 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
                         ? nullptr
                         : reinterpret_cast<std::uint32_t *>(reinterpret_cast<char *>(this) + layout_.histograms);
     ws.bins = config_.histogram_bins;
+    // Gradient correlation: each radiograph's Sobel derivatives once, not once per evaluation.
+    const std::size_t plane = std::size_t(config_.max_cols) * std::size_t(config_.max_rows);
+    float *gradients = reinterpret_cast<float *>(reinterpret_cast<char *>(this) + layout_.radiograph_gradients);
+    const bool cached = p.measure == Measure::gradient_correlation;
+    if (cached)
+        for (int v = 0; v < p.views; ++v) {
+            const ViewDesc &view = views()[v];
+            float *gx = gradients + std::size_t(2 * v) * plane;
+            sobel_image(p.radiographs[v], view.cols, view.rows, gx,
+                        gx + std::size_t(view.cols) * std::size_t(view.rows));
+        }
     const auto image_pair = [&](int v, const float *drr) {
         const ViewDesc &view = views()[v];
-        return ImagePair{drr, p.radiographs[v], p.masks ? p.masks[v] : nullptr, view.cols, view.rows};
+        ImagePair pair{drr, p.radiographs[v], p.masks ? p.masks[v] : nullptr, view.cols, view.rows};
+        if (cached) pair.b_gradients = gradients + std::size_t(2 * v) * plane;
+        return pair;
     };
     const double started = p.clock ? p.clock(p.clock_user) : 0.0;
     if (!std::isfinite(started)) return Status::not_finite;  // a clock that cannot tell the time

@@ -47,12 +47,17 @@ Status plan_layout(const Config &config, Layout *out) {
         layout.total += align_up(std::size_t(config.max_views) * sizeof(SlabSlot));
     }
     if ((config.features & feature_registration) != 0) {
-        // One DRR per view: up to 64 x 16384^2 floats, beyond a 32-bit address space.
-        const double image_bytes = double(config.max_views) * config.max_cols * config.max_rows * sizeof(float);
+        // One DRR and two derivative images per view: up to 3 x 64 x 16384^2 floats, beyond a
+        // 32-bit address space.
+        const double image_bytes = 3.0 * double(config.max_views) * config.max_cols * config.max_rows * sizeof(float);
         if (!(image_bytes < double(SIZE_MAX / 4))) return Status::argument;
         layout.drr_images = layout.total;
         layout.total += align_up(std::size_t(config.max_views) * std::size_t(config.max_cols) *
                                  std::size_t(config.max_rows) * sizeof(float));
+        // Sobel derivatives of each radiograph for gradient correlation: twice the DRRs' room.
+        layout.radiograph_gradients = layout.total;
+        layout.total += 2 * align_up(std::size_t(config.max_views) * std::size_t(config.max_cols) *
+                                     std::size_t(config.max_rows) * sizeof(float));
         layout.band_sums = layout.total;
         layout.total += align_up(similarity_band_bytes(config.max_rows));
         if (config.histogram_bins != 0) {

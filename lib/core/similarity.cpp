@@ -131,7 +131,14 @@ bool gradient_correlation(const ImagePair &im, const SimilarityWorkspace &ws, in
                 if (!stencil_counts(im, x, y)) continue;
                 double g[4];
                 sobel(im.a, im.cols, x, y, &g[0], &g[1]);
-                sobel(im.b, im.cols, x, y, &g[2], &g[3]);
+                if (im.b_gradients != nullptr) {
+                    const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
+                    const std::size_t plane = std::size_t(im.cols) * std::size_t(im.rows);
+                    g[2] = im.b_gradients[at];
+                    g[3] = im.b_gradients[plane + at];
+                } else {
+                    sobel(im.b, im.cols, x, y, &g[2], &g[3]);
+                }
                 use(g);
             }
     };
@@ -293,6 +300,17 @@ bool mutual_information(const ImagePair &im, const SimilarityWorkspace &ws, int 
 }
 
 }  // namespace
+
+void sobel_image(const float *image, int cols, int rows, float *gx, float *gy) {
+    for (int y = 0; y < rows; ++y)
+        for (int x = 0; x < cols; ++x) {
+            const std::size_t at = std::size_t(y) * std::size_t(cols) + std::size_t(x);
+            double dx = 0.0, dy = 0.0;
+            if (x > 0 && y > 0 && x < cols - 1 && y < rows - 1) sobel(image, cols, x, y, &dx, &dy);
+            gx[at] = float(dx);
+            gy[at] = float(dy);
+        }
+}
 
 std::size_t similarity_band_bytes(int max_rows) {
     return std::size_t(band_count(max_rows)) * similarity_band_values * sizeof(double);

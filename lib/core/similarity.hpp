@@ -25,7 +25,14 @@ struct ImagePair {
                                          // only when its whole 3 x 3 Sobel stencil is in the mask
     int cols = 0;
     int rows = 0;
+    // Optional, for gradient correlation: b's Sobel x derivatives at every pixel (cols x rows,
+    // the interior ones used), then its y derivatives, as sobel_image() makes them: a radiograph
+    // registered against many DRRs needs its own derivatives once.
+    const float *b_gradients = nullptr;
 };
+
+// The Sobel x and y derivatives of a cols x rows image at its interior pixels (0 on the border).
+void sobel_image(const float *image, int cols, int rows, float *gx, float *gy);
 
 // Caller memory for one measure at a time: per band partial sums, and per thread a joint
 // histogram of bins x bins counts (mutual information only; bins 0 leaves it out).
