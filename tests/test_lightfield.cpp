@@ -94,10 +94,19 @@ struct SlabValues {
     const std::uint16_t *u16() const { return u16_storage.data() + 2; }
 };
 
+// The slab of `view` for the smooth CT (search space small_search, pixel-pitch image sampling):
+// its geometry into *slab, its samples in every value type returned.
+SlabValues planned_slab(const SmoothCt &ct, const ViewDesc &view, Slab *slab) {
+    REQUIRE(plan_slab_geometry(view, Vec3(0, 0, 0), small_search, {4.0, projected_pitch}, ct.low, ct.high,
+                               &slab->geometry) == Status::ok);
+    return SlabValues(build_slab(ct.grid, slab->geometry, ct.low, ct.high));
+}
+
 std::vector<float> render(RenderJob job, const ViewDesc &view, const Pose &pose, int threads = 2) {
     job.fan = ray_fan_in_ct(view, pose, Vec3(0, 0, 0));
     std::vector<float> image(std::size_t(view.cols) * std::size_t(view.rows));
-    if (job.method == Method::lightfield) REQUIRE(plan_lightfield_image(*job.slab, job.fan, &job.lightfield) == Status::ok);
+    if (job.method == Method::lightfield)
+        REQUIRE(plan_lightfield_image(*job.slab, job.fan, &job.lightfield) == Status::ok);
     render_image(job, threads, image.data());
     return image;
 }
@@ -235,9 +244,7 @@ TEST_CASE("Light field: poses inside the search space match Siddon to interpolat
     const SmoothCt ct;
     const ViewDesc view = small_view(60.0);
     Slab slab;
-    REQUIRE(plan_slab_geometry(view, Vec3(0, 0, 0), small_search, {4.0, projected_pitch}, ct.low, ct.high,
-                               &slab.geometry) == Status::ok);
-    const SlabValues values(build_slab(ct.grid, slab.geometry, ct.low, ct.high));
+    const SlabValues values = planned_slab(ct, view, &slab);
     const std::vector<float> &f32 = values.f32;
     const std::uint16_t *f16 = values.f16(), *u16 = values.u16();
     const float top = values.top;
@@ -340,9 +347,7 @@ TEST_CASE("Light field: the AVX2 kernel gives the scalar kernel's bits, in every
     ViewDesc view;
     REQUIRE(view_from_gantry(600.0, 900.0, 30.0, 21, 19, 8.0, &view) == Status::ok);
     Slab slab;
-    REQUIRE(plan_slab_geometry(view, Vec3(0, 0, 0), small_search, {4.0, projected_pitch}, ct.low, ct.high,
-                               &slab.geometry) == Status::ok);
-    const SlabValues values(build_slab(ct.grid, slab.geometry, ct.low, ct.high));
+    const SlabValues values = planned_slab(ct, view, &slab);
     const std::vector<float> &f32 = values.f32;
     const std::uint16_t *f16 = values.f16(), *u16 = values.u16();
     const double scale = values.scale;
@@ -350,7 +355,8 @@ TEST_CASE("Light field: the AVX2 kernel gives the scalar kernel's bits, in every
         SlabValueType type;
         const void *samples;
         double scale;
-    } kinds[3] = {{SlabValueType::f32, f32.data(), 1.0}, {SlabValueType::f16, f16, 1.0}, {SlabValueType::u16, u16, scale}};
+    } kinds[3] = {
+        {SlabValueType::f32, f32.data(), 1.0}, {SlabValueType::f16, f16, 1.0}, {SlabValueType::u16, u16, scale}};
     RenderJob lf;
     lf.grid = &ct.grid;
     lf.method = Method::lightfield;

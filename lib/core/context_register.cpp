@@ -152,11 +152,12 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
     if (found.stop == SearchStop::converged && found.evaluations + firmness_evaluations <= p.max_evaluations &&
         p.measure != Measure::mutual_information && keep_going()) {
         double step[pose_parameters], mm_per_unit[pose_parameters];
+        const double mm_per_degree = tissue_radius_mm() * (M_PI / 180.0);
         for (int k = 0; k < pose_parameters; ++k) {
             // Small probes (0.25 mm, 0.125 degrees by default): the cost is quadratic only well
             // inside a voxel, and a cross term measured beyond that hides a flat direction.
             step[k] = p.steps.initial[k] / 16.0;
-            mm_per_unit[k] = k < 3 ? tissue_radius_mm() * (M_PI / 180.0) : 1.0;
+            mm_per_unit[k] = k < 3 ? mm_per_degree : 1.0;
         }
         const Firmness firm = measure_firmness(cost, found.x, found.cost, p.bounds, step, mm_per_unit);
         result.evaluations += firm.evaluations;

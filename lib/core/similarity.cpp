@@ -183,6 +183,25 @@ bool gradient_correlation(const ImagePair &im, const SimilarityWorkspace &ws, in
     return true;
 }
 
+// Counts pixels into per-thread histograms of `cells` integers (zeroed first): add(h, a, b)
+// for each counted pixel, h its thread's histogram; then adds every thread's counts into the
+// first histogram. Integer sums: the same counts for any thread count and order.
+template <typename Add>
+void count_pixels(const ImagePair &im, const SimilarityWorkspace &ws, int threads, std::size_t cells, Add add) {
+    const int team = threads <= 1 ? 1 : threads;
+    std::memset(ws.histograms, 0, std::size_t(team) * cells * sizeof(std::uint32_t));
+    for_bands(im.rows, threads, ws.band_sums, [&](int thread, int r0, int r1, double *) {
+        std::uint32_t *h = ws.histograms + std::size_t(thread) * cells;
+        for (int y = r0; y < r1; ++y)
+            for (int x = 0; x < im.cols; ++x) {
+                const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
+                if (counts(im, at)) add(h, double(im.a[at]), double(im.b[at]));
+            }
+    });
+    for (int t = 1; t < team; ++t)
+        for (std::size_t c = 0; c < cells; ++c) ws.histograms[c] += ws.histograms[std::size_t(t) * cells + c];
+}
+
 // Mutual information of the joint histogram of bins x bins equal-width bins spanning each image's
 // range over the mask. Counts are integers: adding the threads' histograms in any order gives the
 // same counts, and the sum over bins runs in a fixed order.
@@ -219,7 +238,6 @@ bool mutual_information(const ImagePair &im, const SimilarityWorkspace &ws, int 
         return t >= 0.0 ? std::min(count - 1, int(std::min(t, double(count)))) : 0;
     };
     const std::size_t cells = std::size_t(bins) * std::size_t(bins);
-    const int team = threads <= 1 ? 1 : threads;
 
     // The bins span each image's 0.5 to 99.5 percentile, not its min to max: one hot or dead
     // detector pixel would otherwise squeeze every other pixel into a few bins. The percentiles
@@ -228,22 +246,12 @@ bool mutual_information(const ImagePair &im, const SimilarityWorkspace &ws, int 
     // far out), at most 3 times: a bounded number of passes.
     const int fine = int(cells / 2);
     const auto refine = [&](double *la, double *ha, double *lb, double *hb) {
-        std::memset(ws.histograms, 0, std::size_t(team) * cells * sizeof(std::uint32_t));
         const double fine_a = double(fine) / (*ha - *la), fine_b = double(fine) / (*hb - *lb);
         const double from_a = *la, from_b = *lb;
-        for_bands(im.rows, threads, ws.band_sums, [&](int thread, int r0, int r1, double *) {
-            std::uint32_t *h = ws.histograms + std::size_t(thread) * cells;
-            for (int y = r0; y < r1; ++y)
-                for (int x = 0; x < im.cols; ++x) {
-                    const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
-                    if (!counts(im, at)) continue;
-                    ++h[bin_of((double(im.a[at]) - from_a) * fine_a, fine)];
-                    ++h[std::size_t(fine) + std::size_t(bin_of((double(im.b[at]) - from_b) * fine_b, fine))];
-                }
+        count_pixels(im, ws, threads, cells, [&](std::uint32_t *h, double a, double b) {
+            ++h[bin_of((a - from_a) * fine_a, fine)];
+            ++h[std::size_t(fine) + std::size_t(bin_of((b - from_b) * fine_b, fine))];
         });
-        for (int t = 1; t < team; ++t)
-            for (std::size_t c = 0; c < std::size_t(2 * fine); ++c)
-                ws.histograms[c] += ws.histograms[std::size_t(t) * cells + c];
         // Narrows [low, high] to the cells holding the middle 99% of the counts; true when that
         // is a quarter of the cells or more (fine enough).
         const auto narrow = [&](const std::uint32_t *h, double *low, double *high) {
@@ -267,20 +275,10 @@ bool mutual_information(const ImagePair &im, const SimilarityWorkspace &ws, int 
     const double per_a = double(bins) / (high_a - low_a), per_b = double(bins) / (high_b - low_b);
     // Values beyond the percentiles go to the end bins.
     const auto bin = [bins, &bin_of](double t) { return bin_of(t, bins); };
-    std::memset(ws.histograms, 0, std::size_t(team) * cells * sizeof(std::uint32_t));
-    for_bands(im.rows, threads, ws.band_sums, [&](int thread, int r0, int r1, double *) {
-        std::uint32_t *h = ws.histograms + std::size_t(thread) * cells;
-        for (int y = r0; y < r1; ++y)
-            for (int x = 0; x < im.cols; ++x) {
-                const std::size_t at = std::size_t(y) * std::size_t(im.cols) + std::size_t(x);
-                if (!counts(im, at)) continue;
-                const int i = bin((double(im.a[at]) - low_a) * per_a), j = bin((double(im.b[at]) - low_b) * per_b);
-                ++h[std::size_t(i) * std::size_t(bins) + std::size_t(j)];
-            }
+    count_pixels(im, ws, threads, cells, [&](std::uint32_t *h, double a, double b) {
+        ++h[std::size_t(bin((a - low_a) * per_a)) * std::size_t(bins) + std::size_t(bin((b - low_b) * per_b))];
     });
-    std::uint32_t *joint = ws.histograms;
-    for (int t = 1; t < team; ++t)
-        for (std::size_t c = 0; c < cells; ++c) joint[c] += ws.histograms[std::size_t(t) * cells + c];
+    const std::uint32_t *joint = ws.histograms;
     std::uint64_t along_a[max_histogram_bins] = {}, along_b[max_histogram_bins] = {};
     for (int i = 0; i < bins; ++i)
         for (int j = 0; j < bins; ++j) {
