@@ -24,6 +24,8 @@ struct Options {
     std::string start = "0,0,0,0,0,0";
     std::string measure = "ncc";
     std::string method = "siddon";
+    std::string optimizer = optimizer_name(default_optimizer);
+    int levels = default_register_levels;
     std::vector<std::string> slabs;
     int max_evaluations = 1000;
     double max_seconds = 0.0;
@@ -74,6 +76,8 @@ int run(const Options &o) {
         slabs.push_back(attach_slab_file(session, scene.slab.loaded, v, slab_paths[std::size_t(v)]));
 
     drr_register_params params = scene_register_params(scene, measure, method, views, o.max_evaluations);
+    params.optimizer = optimizer_from_name(o.optimizer);
+    params.levels = o.levels;
     params.max_seconds = o.max_seconds;
     params.clock = &steady_seconds;
     std::vector<const float *> pointers;
@@ -102,16 +106,21 @@ int run(const Options &o) {
         std::printf(
             "{\"outcome\": \"%s\", \"pose\": %s, \"correction\": %s, \"at_bound\": %s, \"weak\": %s, "
             "\"firmness\": %s, \"similarity\": %.9f, \"measure\": \"%s\", \"method\": \"%s\", "
-            "\"evaluations\": %d, \"drrs\": %d, \"seconds\": %.6f}\n",
+            "\"optimizer\": \"%s\", \"levels\": %d, \"evaluations\": %d, \"coarse_evaluations\": %d, "
+            "\"drrs\": %d, \"seconds\": %.6f}\n",
             outcome_name(result.outcome), object_of(to.data(), "%.6f").c_str(), object_of(correction, "%.6f").c_str(),
             names_of(result.at_bound).c_str(), names_of(result.weak).c_str(),
             object_of(result.firmness, "%.6g").c_str(), result.similarity, measure_name(measure), method_name(method),
-            result.evaluations, result.drrs, result.seconds);
+            optimizer_name(params.optimizer), result.levels, result.evaluations, result.coarse_evaluations, result.drrs,
+            result.seconds);
         return 0;
     }
-    std::printf("%s: %s after %d evaluations (%d DRRs, %s, %s) in %.3f s, similarity %.6f\n", ct.description.c_str(),
-                outcome_name(result.outcome), result.evaluations, result.drrs, method_name(method),
-                measure_name(measure), result.seconds, result.similarity);
+    std::printf(
+        "%s: %s after %d evaluations (%d of them binned; %d DRRs, %s, %s, %s, %d levels) in %.3f s, "
+        "similarity %.6f\n",
+        ct.description.c_str(), outcome_name(result.outcome), result.evaluations, result.coarse_evaluations,
+        result.drrs, method_name(method), measure_name(measure), optimizer_name(params.optimizer), result.levels,
+        result.seconds, result.similarity);
     std::printf("parameter    start      found      correction  firmness (per mm^2)\n");
     for (int k = 0; k < 6; ++k)
         std::printf("%-10s %9.3f  %9.3f  %+9.3f   %s%s%s\n", parameter_names[k], from[k], to[k], correction[k],
@@ -138,6 +147,10 @@ int main(int argc, char **argv) {
     app.add_option("--measure", o.measure, "ncc, gc (gradient correlation) or mi (mutual information)")
         ->capture_default_str();
     app.add_option("--method", o.method, "siddon, trilinear or lightfield")->capture_default_str();
+    app.add_option("--optimizer", o.optimizer, "best-neighbour or nelder-mead")->capture_default_str();
+    app.add_option("--levels", o.levels, "resolution levels, coarse to fine (1: full resolution only)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, DRR_MAX_REGISTER_LEVELS));
     app.add_option("--slab", o.slabs, "slab file of view 0, 1, ... (default: the scene's slab.file)")
         ->check(CLI::ExistingFile);
     app.add_option("--max-evaluations", o.max_evaluations, "most poses to try")

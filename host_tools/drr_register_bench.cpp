@@ -36,10 +36,16 @@ struct Options {
     std::string methods = "lightfield,siddon";
     std::string measures = "ncc,gc,mi";
     std::string raycast_measures = "ncc";
+    std::string optimizers = "best-neighbour,nelder-mead";
+    std::string levels = "1,3";
+    std::string raycast_optimizers = optimizer_name(default_optimizer);
+    std::string raycast_levels = std::to_string(default_register_levels);
+    int one_view_trials = 20;
+    std::string one_view_measures = "ncc";
     int max_evaluations = 1000;
     double photons = 20000.0;
     unsigned seed = 7;
-    std::string csv, svg, markdown;
+    std::string csv, svg, markdown, cases;
 };
 
 // The benchmark's scene: two oblique imagers at +-45 degrees, 256^2 pixels of 400/256 mm,
@@ -128,12 +134,20 @@ struct Trial {
     std::vector<std::vector<float>> radiographs;
 };
 
-struct Row {
-    std::string method, measure;
+// One arm of the benchmark: how it registers.
+struct Arm {
+    std::string method, measure, optimizer;
+    int levels = 1;
+    int views = 2;  // views 0 .. views-1 of the scene
     int trials = 0;
+};
+
+struct Row {
+    Arm arm;
     double success = 0, mtre_median = 0, mtre_p95 = 0;
     double axis_median[6] = {};
-    double seconds_median = 0, seconds_max = 0, evaluations_median = 0;
+    double seconds_median = 0, seconds_max = 0, evaluations_median = 0, coarse_evaluations_median = 0;
+    double weak_rate = 0;  // trials whose result named a weakly constrained parameter
 };
 
 double percentile(std::vector<double> v, double q) {
@@ -141,6 +155,118 @@ double percentile(std::vector<double> v, double q) {
     const double at = q * double(v.size() - 1);
     const std::size_t lo = std::size_t(std::floor(at)), hi = std::min(v.size() - 1, lo + 1);
     return v[lo] + (at - double(lo)) * (v[hi] - v[lo]);
+}
+
+std::string arm_name(const Arm &arm) {
+    return arm.method + ", " + arm.measure + ", " + arm.optimizer + ", " + std::to_string(arm.levels) +
+           (arm.levels == 1 ? " level" : " levels") + (arm.views == 1 ? ", one view" : "");
+}
+
+// Registers every trial of one arm from the identity pose; one line per trial to `log` if given.
+Row run_arm(const Arm &arm, const Scene &scene, Session &session, const std::vector<Trial> &cases,
+            const std::vector<std::array<double, 3>> &points, const std::array<double, 3> &isocenter,
+            int max_evaluations, std::ofstream *log) {
+    const int32_t measure = measure_from_name(arm.measure), method = method_from_name(arm.method);
+    drr_register_params params = scene_register_params(scene, measure, method, arm.views, max_evaluations);
+    params.clock = &steady_seconds;
+    params.optimizer = optimizer_from_name(arm.optimizer);
+    params.levels = arm.levels;
+    std::vector<double> errors, seconds, evaluations, coarse, axis[6];
+    int successes = 0, weak = 0;
+    Progress progress(arm_name(arm), std::uint64_t(arm.trials), "registrations");
+    for (int t = 0; t < arm.trials; ++t) {
+        const Trial &trial = cases[std::size_t(t)];
+        std::vector<const float *> pointers;
+        for (const auto &r : trial.radiographs) pointers.push_back(r.data());
+        const drr_pose start{0, 0, 0, 0, 0, 0};
+        drr_register_result result;
+        const auto began = Clock::now();
+        check(drr_register(session.context(), pointers.data(), &params, &start, &result), "drr_register");
+        seconds.push_back(std::chrono::duration<double>(Clock::now() - began).count());
+        const double e = mtre(result.pose, trial.truth, points, isocenter);
+        errors.push_back(e);
+        successes += e < 1.0;
+        weak += result.weak != 0;
+        evaluations.push_back(result.evaluations);
+        coarse.push_back(result.coarse_evaluations);
+        const double found[6] = {result.pose.rx_deg, result.pose.ry_deg, result.pose.rz_deg,
+                                 result.pose.tx_mm,  result.pose.ty_mm,  result.pose.tz_mm};
+        const double truth[6] = {trial.truth.rx_deg, trial.truth.ry_deg, trial.truth.rz_deg,
+                                 trial.truth.tx_mm,  trial.truth.ty_mm,  trial.truth.tz_mm};
+        for (int k = 0; k < 6; ++k) axis[k].push_back(std::abs(found[k] - truth[k]));
+        if (log != nullptr) {
+            *log << arm.method << ',' << arm.measure << ',' << arm.optimizer << ',' << arm.levels << ',' << arm.views
+                 << ',' << t;
+            for (double x : truth) *log << ',' << format("%.4f", x);
+            for (double x : found) *log << ',' << format("%.4f", x);
+            *log << ',' << format("%.4f,%.4f", e, seconds.back()) << ',' << result.evaluations << ','
+                 << result.coarse_evaluations << ',' << result.outcome << ',' << result.weak << '\n';
+        }
+        progress.advance(1);
+    }
+    progress.finish();
+    Row row{arm};
+    row.success = double(successes) / arm.trials;
+    row.weak_rate = double(weak) / arm.trials;
+    row.mtre_median = median(errors);
+    row.mtre_p95 = percentile(errors, 0.95);
+    for (int k = 0; k < 6; ++k) row.axis_median[k] = median(axis[k]);
+    row.seconds_median = median(seconds);
+    row.seconds_max = *std::max_element(seconds.begin(), seconds.end());
+    row.evaluations_median = median(evaluations);
+    row.coarse_evaluations_median = median(coarse);
+    return row;
+}
+
+std::string markdown_table(const std::vector<Row> &rows) {
+    std::string table =
+        "| method | measure | optimizer | levels | views | trials | success (mTRE < 1 mm) | mTRE median mm | mTRE 95% "
+        "mm "
+        "| median error rx, ry, rz deg | median error tx, ty, tz mm | s per registration (median, max) | evaluations "
+        "(median; of which binned) | weak named |\n|---|---|---|---:|---:|---:|---:|---:|---:|---|---|---|---|---:|\n";
+    for (const Row &r : rows)
+        table += "| " + r.arm.method + " | " + r.arm.measure + " | " + r.arm.optimizer + " | " +
+                 std::to_string(r.arm.levels) + " | " + std::to_string(r.arm.views) + " | " +
+                 std::to_string(r.arm.trials) + " | " + format("%.0f%%", 100.0 * r.success) + " | " +
+                 format("%.3f", r.mtre_median) + " | " + format("%.3f", r.mtre_p95) + " | " +
+                 format("%.3f, %.3f, %.3f", r.axis_median[0], r.axis_median[1], r.axis_median[2]) + " | " +
+                 format("%.3f, %.3f, %.3f", r.axis_median[3], r.axis_median[4], r.axis_median[5]) + " | " +
+                 format("%.3f, %.3f", r.seconds_median, r.seconds_max) + " | " +
+                 format("%.0f; %.0f", r.evaluations_median, r.coarse_evaluations_median) + " | " +
+                 format("%.0f%%", 100.0 * r.weak_rate) + " |\n";
+    return table;
+}
+
+void write_csv(const std::string &path, const std::vector<Row> &rows) {
+    std::ofstream out(path);
+    out << "method,measure,optimizer,levels,views,trials,success,mtre_median_mm,mtre_p95_mm,rx_deg,ry_deg,rz_deg,"
+           "tx_mm,ty_mm,tz_mm,seconds_median,seconds_max,evaluations_median,coarse_evaluations_median,weak_rate\n";
+    for (const Row &r : rows) {
+        out << r.arm.method << ',' << r.arm.measure << ',' << r.arm.optimizer << ',' << r.arm.levels << ','
+            << r.arm.views << ',' << r.arm.trials << ',' << format("%.4f", r.success) << ','
+            << format("%.5f,%.5f", r.mtre_median, r.mtre_p95);
+        for (double e : r.axis_median) out << ',' << format("%.5f", e);
+        out << ','
+            << format("%.5f,%.5f,%.1f,%.1f", r.seconds_median, r.seconds_max, r.evaluations_median,
+                      r.coarse_evaluations_median)
+            << ',' << format("%.4f", r.weak_rate) << '\n';
+    }
+    if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+void write_plot(const std::string &path, const std::vector<Row> &rows) {
+    drr::report::PlotSpec plot;
+    plot.title = "Registration: median mTRE against median time per registration";
+    plot.x_label = "s per registration (log)";
+    plot.y_label = "median mTRE, mm (log)";
+    for (const Row &r : rows)
+        plot.series.push_back({arm_name(r.arm),
+                               {{r.seconds_median, r.mtre_median, format("%.0f%% < 1 mm", 100.0 * r.success)}},
+                               false,
+                               true});
+    plot.y_marks.push_back({0.5, "0.5 mm target"});
+    plot.x_marks.push_back({0.5, "0.5 s target"});
+    drr::report::write_svg_plot(path, plot);
 }
 
 int run(const Options &o) {
@@ -151,7 +277,7 @@ int run(const Options &o) {
 
     // Ground truth and radiographs, the same for every method and measure.
     std::mt19937_64 random(o.seed);
-    const int trials = std::max(o.trials, o.raycast_trials);
+    const int trials = std::max({o.trials, o.raycast_trials, o.one_view_trials});
     std::vector<Trial> cases(static_cast<std::size_t>(trials));
     {
         Session truth_session(register_config(scene, DRR_METHOD_SIDDON, 0));
@@ -172,12 +298,19 @@ int run(const Options &o) {
     }
 
     std::vector<Row> rows;
+    std::ofstream cases_log;
+    if (!o.cases.empty()) {
+        cases_log.open(o.cases);
+        cases_log
+            << "method,measure,optimizer,levels,views,trial,truth_rx,truth_ry,truth_rz,truth_tx,truth_ty,truth_tz,"
+               "found_rx,found_ry,found_rz,found_tx,found_ty,found_tz,mtre_mm,seconds,evaluations,"
+               "coarse_evaluations,outcome,weak\n";
+    }
     for (const std::string &method_text : split_list(o.methods)) {
         const int32_t method = method_from_name(method_text);
         const bool raycast = method != DRR_METHOD_LIGHTFIELD;
         // Light field: the scene's slabs, built here in memory.
         std::vector<SlabBlob> slabs;
-        std::uint64_t slab_bytes = 0;
         if (!raycast)
             for (int v = 0; v < views; ++v) {
                 drr_slab_info info = builder.plan(v);
@@ -187,7 +320,6 @@ int run(const Options &o) {
                 progress.finish();
                 const std::vector<unsigned char> payload = encode_payload(samples, &info);
                 slabs.push_back(make_slab_blob(info, payload.data()));
-                slab_bytes = std::max<std::uint64_t>(slab_bytes, slabs.back().size());
             }
         Session session(register_config(scene, method, 0));
         session.set_volume(builder.ct.volume, builder.isocenter.data());
@@ -195,92 +327,35 @@ int run(const Options &o) {
         for (int v = 0; v < int(slabs.size()); ++v)
             check(drr_attach_slab(session.context(), v, slabs[std::size_t(v)].data(), slabs[std::size_t(v)].size()),
                   "drr_attach_slab");
-        for (const std::string &measure_text : split_list(raycast ? o.raycast_measures : o.measures)) {
-            const int32_t measure = measure_from_name(measure_text);
-            const int count = raycast ? o.raycast_trials : o.trials;
-            drr_register_params params = scene_register_params(scene, measure, method, views, o.max_evaluations);
-            params.clock = &steady_seconds;
-            std::vector<double> errors, seconds, evaluations, axis[6];
-            int successes = 0;
-            Progress progress(method_text + " " + measure_text, std::uint64_t(count), "registrations");
-            for (int t = 0; t < count; ++t) {
-                const Trial &trial = cases[std::size_t(t)];
-                std::vector<const float *> pointers;
-                for (const auto &r : trial.radiographs) pointers.push_back(r.data());
-                const drr_pose start{0, 0, 0, 0, 0, 0};
-                drr_register_result result;
-                const auto began = Clock::now();
-                check(drr_register(session.context(), pointers.data(), &params, &start, &result), "drr_register");
-                seconds.push_back(std::chrono::duration<double>(Clock::now() - began).count());
-                const double e = mtre(result.pose, trial.truth, points, builder.isocenter);
-                errors.push_back(e);
-                successes += e < 1.0;
-                evaluations.push_back(result.evaluations);
-                const double found[6] = {result.pose.rx_deg, result.pose.ry_deg, result.pose.rz_deg,
-                                         result.pose.tx_mm,  result.pose.ty_mm,  result.pose.tz_mm};
-                const double truth[6] = {trial.truth.rx_deg, trial.truth.ry_deg, trial.truth.rz_deg,
-                                         trial.truth.tx_mm,  trial.truth.ty_mm,  trial.truth.tz_mm};
-                for (int k = 0; k < 6; ++k) axis[k].push_back(std::abs(found[k] - truth[k]));
-                progress.advance(1);
-            }
-            progress.finish();
-            Row row{method_text, measure_text, count};
-            row.success = double(successes) / count;
-            row.mtre_median = median(errors);
-            row.mtre_p95 = percentile(errors, 0.95);
-            for (int k = 0; k < 6; ++k) row.axis_median[k] = median(axis[k]);
-            row.seconds_median = median(seconds);
-            row.seconds_max = *std::max_element(seconds.begin(), seconds.end());
-            row.evaluations_median = median(evaluations);
-            rows.push_back(row);
-        }
+        std::vector<Arm> arms;
+        for (const std::string &measure : split_list(raycast ? o.raycast_measures : o.measures))
+            for (const std::string &optimizer : split_list(raycast ? o.raycast_optimizers : o.optimizers))
+                for (const int levels : parse_int_list(raycast ? o.raycast_levels : o.levels, "--levels"))
+                    arms.push_back(
+                        {method_text, measure, optimizer, levels, views, raycast ? o.raycast_trials : o.trials});
+        // One view alone: the depth along its beam is weakly constrained, and should be named so.
+        if (!raycast && o.one_view_trials > 0 && views > 1)
+            for (const std::string &measure : split_list(o.one_view_measures))
+                arms.push_back({method_text, measure, optimizer_name(default_optimizer), default_register_levels, 1,
+                                o.one_view_trials});
+        for (const Arm &arm : arms)
+            if (arm.trials > 0)
+                rows.push_back(run_arm(arm, scene, session, cases, points, builder.isocenter, o.max_evaluations,
+                                       o.cases.empty() ? nullptr : &cases_log));
         for (int v = 0; v < int(slabs.size()); ++v) check(drr_detach_slab(session.context(), v), "drr_detach_slab");
     }
-
-    std::string table = "### Registration: accuracy against run time\n\n" +
-                        format(
-                            "%s, %d views, %.0f photons per unattenuated pixel, start at the identity pose, %d "
-                            "threads, at most %d evaluations; ",
-                            builder.ct.description.c_str(), views, o.photons, scene.threads, o.max_evaluations) +
-                        drr::bench::describe_machine() +
-                        "\n\n| method | measure | trials | success (mTRE < 1 mm) | mTRE median mm | mTRE 95% mm | "
-                        "median error rx, ry, rz deg | median error tx, ty, tz mm | s per registration (median, max) "
-                        "| evaluations (median) |\n|---|---|---:|---:|---:|---:|---|---|---|---:|\n";
-    for (const Row &r : rows)
-        table += "| " + r.method + " | " + r.measure + " | " + std::to_string(r.trials) + " | " +
-                 format("%.0f%%", 100.0 * r.success) + " | " + format("%.3f", r.mtre_median) + " | " +
-                 format("%.3f", r.mtre_p95) + " | " +
-                 format("%.3f, %.3f, %.3f", r.axis_median[0], r.axis_median[1], r.axis_median[2]) + " | " +
-                 format("%.3f, %.3f, %.3f", r.axis_median[3], r.axis_median[4], r.axis_median[5]) + " | " +
-                 format("%.3f, %.3f", r.seconds_median, r.seconds_max) + " | " + format("%.0f", r.evaluations_median) +
-                 " |\n";
+    if (!o.cases.empty() && !cases_log) throw std::runtime_error(o.cases + ": write failed");
+    const std::string table =
+        "### Registration: accuracy against run time\n\n" +
+        format(
+            "%s, %d views, %.0f photons per unattenuated pixel, start at the identity pose, %d threads, at most %d "
+            "evaluations; ",
+            builder.ct.description.c_str(), views, o.photons, scene.threads, o.max_evaluations) +
+        drr::bench::describe_machine() + "\n\n" + markdown_table(rows);
     std::fputs(table.c_str(), stdout);
     if (!o.markdown.empty()) std::ofstream(o.markdown) << table;
-    if (!o.csv.empty()) {
-        std::ofstream out(o.csv);
-        out << "method,measure,trials,success,mtre_median_mm,mtre_p95_mm,rx_deg,ry_deg,rz_deg,tx_mm,ty_mm,tz_mm,"
-               "seconds_median,seconds_max,evaluations_median\n";
-        for (const Row &r : rows) {
-            out << r.method << ',' << r.measure << ',' << r.trials << ',' << format("%.4f", r.success) << ','
-                << format("%.5f,%.5f", r.mtre_median, r.mtre_p95);
-            for (double e : r.axis_median) out << ',' << format("%.5f", e);
-            out << ',' << format("%.5f,%.5f,%.1f", r.seconds_median, r.seconds_max, r.evaluations_median) << '\n';
-        }
-        if (!out) throw std::runtime_error(o.csv + ": write failed");
-    }
-    if (!o.svg.empty()) {
-        drr::report::PlotSpec plot;
-        plot.title = "Registration: median mTRE against median time per registration";
-        plot.x_label = "s per registration (log)";
-        plot.y_label = "median mTRE, mm (log)";
-        for (const Row &r : rows)
-            plot.series.push_back({r.method + ", " + r.measure,
-                                   {{r.seconds_median, r.mtre_median, format("%.0f%% < 1 mm", 100.0 * r.success)}},
-                                   false, true});
-        plot.y_marks.push_back({0.5, "0.5 mm target"});
-        plot.x_marks.push_back({0.5, "0.5 s target"});
-        drr::report::write_svg_plot(o.svg, plot);
-    }
+    if (!o.csv.empty()) write_csv(o.csv, rows);
+    if (!o.svg.empty()) write_plot(o.svg, rows);
     return 0;
 }
 
@@ -302,12 +377,24 @@ int main(int argc, char **argv) {
     app.add_option("--methods", o.methods, "lightfield, siddon, trilinear")->capture_default_str();
     app.add_option("--measures", o.measures, "measures with the light field: ncc, gc, mi")->capture_default_str();
     app.add_option("--raycast-measures", o.raycast_measures, "measures with ray casting")->capture_default_str();
+    app.add_option("--optimizers", o.optimizers, "with the light field: best-neighbour, nelder-mead")
+        ->capture_default_str();
+    app.add_option("--levels", o.levels, "with the light field: resolution levels to try, each 1..3 (coarse to fine)")
+        ->capture_default_str();
+    app.add_option("--raycast-optimizers", o.raycast_optimizers, "with ray casting")->capture_default_str();
+    app.add_option("--raycast-levels", o.raycast_levels, "with ray casting")->capture_default_str();
+    app.add_option("--one-view-trials", o.one_view_trials,
+                   "trials registering view 0 alone (light field, the default optimizer and levels)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 100000));
+    app.add_option("--one-view-measures", o.one_view_measures, "measures of the one-view arm")->capture_default_str();
     app.add_option("--max-evaluations", o.max_evaluations, "per registration")->capture_default_str();
     app.add_option("--photons", o.photons, "photons per unattenuated pixel (Poisson noise)")->capture_default_str();
     app.add_option("--seed", o.seed, "seed of poses and noise")->capture_default_str();
     app.add_option("--csv", o.csv, "also write the rows as CSV");
     app.add_option("--svg", o.svg, "also write the plot (SVG)");
     app.add_option("--markdown", o.markdown, "also write the table to this file");
+    app.add_option("--cases", o.cases, "also write every registration (truth, found, mTRE, time, outcome) as CSV");
     CLI11_PARSE(app, argc, argv);
     try {
         return run(o);

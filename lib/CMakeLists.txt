@@ -1,6 +1,7 @@
 # The core: no I/O, no allocation after init, no exceptions (built without them, so none can
 # leave it). Depends on Eigen and OpenMP alone.
 add_library(drr_core STATIC
+  core/binning.cpp
   core/checksum.cpp
   core/context.cpp
   core/context_register.cpp

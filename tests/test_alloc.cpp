@@ -251,24 +251,27 @@ TEST_CASE("After init, no light-field call allocates: slab building, attach, chu
     }
 }
 
-TEST_CASE("After init, registration allocates nothing: every measure, budgets, refusals") {
+TEST_CASE("After init, registration allocates nothing: every measure, optimizer and level, budgets, refusals") {
     const int n = 24;
     const auto voxels = textured_phantom(n);
     const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
     for (int threads : {1, 2}) {
-        drr_config cfg = make_config(threads, 2, 32, 24, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION);
+        // 64 x 48 pixels: room for two binned levels (32 x 24 and 16 x 12 is too small: 2 levels run).
+        drr_config cfg = make_config(threads, 2, 64, 48, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION);
         cfg.histogram_bins = 24;
         const size_t size = drr_context_size(&cfg);
         void *memory = std::aligned_alloc(64, size);
         drr_context *ctx = nullptr;
         REQUIRE(drr_context_init(memory, size, &cfg, &ctx) == DRR_OK);
-        std::vector<float> images[2] = {std::vector<float>(32 * 24), std::vector<float>(32 * 24)};
+        std::vector<float> images[2] = {std::vector<float>(64 * 48), std::vector<float>(64 * 48)};
         const float *radiographs[2] = {images[0].data(), images[1].data()};
         drr_register_params p;
         std::memset(&p, 0, sizeof p);
         p.struct_size = sizeof p;
         p.method = DRR_METHOD_SIDDON;
         p.views = 2;
+        p.optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
+        p.levels = 1;
         for (int k = 0; k < 6; ++k) {
             p.search.lo[k] = -3.0;
             p.search.hi[k] = 3.0;
@@ -283,16 +286,22 @@ TEST_CASE("After init, registration allocates nothing: every measure, budgets, r
             CHECK(drr_set_volume(ctx, &vol, origin_point()) == DRR_OK);
             for (int v = 0; v < 2; ++v) {
                 drr_view view;
-                CHECK(drr_view_from_gantry(300.0, 450.0, v == 0 ? -45.0 : 45.0, 32, 24, 3.0, &view) == DRR_OK);
+                CHECK(drr_view_from_gantry(300.0, 450.0, v == 0 ? -45.0 : 45.0, 64, 48, 1.5, &view) == DRR_OK);
                 CHECK(drr_set_view(ctx, v, &view) == DRR_OK);
                 CHECK(drr_render(ctx, v, DRR_METHOD_SIDDON, &truth, images[v].data(), images[v].size()) == DRR_OK);
             }
-            for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
-                p.measure = measure;
-                CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_OK);
-            }
+            for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION})
+                for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD})
+                    for (int32_t levels : {1, 3}) {
+                        p.measure = measure;
+                        p.optimizer = optimizer;
+                        p.levels = levels;
+                        CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_OK);
+                        CHECK(result.levels == (levels == 1 ? 1 : 2));
+                    }
             // To convergence, with the firmness probes and their eigen-decomposition.
             p.measure = DRR_MEASURE_NCC;
+            p.firmness = 1;
             p.max_evaluations = 3000;
             CHECK(drr_register(ctx, radiographs, &p, &start, &result) == DRR_OK);
             CHECK(result.probed == 1);

@@ -712,13 +712,22 @@ TEST_CASE("drr-register recovers the pose of noise-free radiographs of two views
 TEST_CASE("drr-register-bench reports every method and measure it ran, in Markdown and CSV") {
     LightFieldScene lf;
     const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));
-    const Result bench = run(register_bench_tool + " --scene " + two + " --trials 2 --raycast-trials 1 --measures ncc,mi" +
-                             " --csv " + lf.dir / "r.csv" + " --svg " + lf.dir / "r.svg");
+    const Result bench =
+        run(register_bench_tool + " --scene " + two +
+            " --trials 2 --raycast-trials 1 --one-view-trials 1 --measures ncc,mi --optimizers best-neighbour,nelder-mead"
+            " --levels 2 --raycast-optimizers nelder-mead --raycast-levels 1 --csv " +
+            lf.dir / "r.csv" + " --svg " + lf.dir / "r.svg" + " --cases " + lf.dir / "cases.csv");
     REQUIRE_MESSAGE(bench.exit_code == 0, bench.output);
-    CHECK(mentions(bench, "| lightfield | ncc | 2 |"));
-    CHECK(mentions(bench, "| lightfield | mi | 2 |"));
-    CHECK(mentions(bench, "| siddon | ncc | 1 |"));
+    // method | measure | optimizer | levels | views | trials
+    CHECK(mentions(bench, "| lightfield | ncc | best-neighbour | 2 | 2 | 2 |"));
+    CHECK(mentions(bench, "| lightfield | ncc | nelder-mead | 2 | 2 | 2 |"));
+    CHECK(mentions(bench, "| lightfield | mi | best-neighbour | 2 | 2 | 2 |"));
+    CHECK(mentions(bench, "| lightfield | mi | nelder-mead | 2 | 2 | 2 |"));
+    CHECK(mentions(bench, "| lightfield | ncc | nelder-mead | 3 | 1 | 1 |"));  // one view, the defaults
+    CHECK(mentions(bench, "| siddon | ncc | nelder-mead | 1 | 2 | 1 |"));
     const std::string csv = file_bytes(lf.dir / "r.csv");
-    CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);  // header and three rows
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 7);  // header and six rows
+    const std::string cases = file_bytes(lf.dir / "cases.csv");
+    CHECK(std::count(cases.begin(), cases.end(), '\n') == 1 + 4 * 2 + 1 + 1);  // header and one line a registration
     CHECK(file_bytes(lf.dir / "r.svg").find("</svg>") != std::string::npos);
 }

@@ -1,5 +1,6 @@
-// The bounded best-neighbour search on functions with known minima: inside the box, beyond a
-// bound, with undefined regions; budgets are never exceeded and the path is deterministic.
+// Both bounded searches (best-neighbour, Nelder-Mead) on functions with known minima: inside the
+// box, beyond a bound, with undefined regions and fixed parameters; budgets are never exceeded
+// and the path is deterministic.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <vector>
 
 #include "core/firmness.hpp"
+#include "core/nelder_mead.hpp"
 #include "core/optimizer.hpp"
 
 using namespace drr;
@@ -36,67 +38,130 @@ struct Bowl {
 
 const auto forever = [] { return true; };
 
+enum class Which { best_neighbour, nelder_mead };
+const Which both[] = {Which::best_neighbour, Which::nelder_mead};
+
+using Cost = std::function<bool(const double *, double *)>;
+using KeepGoing = std::function<bool()>;
+
+SearchResult search(Which which, Cost cost, KeepGoing keep_going, const double *start, const PoseBounds &bounds,
+                    int budget) {
+    return which == Which::nelder_mead ? nelder_mead_search(cost, keep_going, start, bounds, steps, budget)
+                                       : best_neighbour_search(cost, keep_going, start, bounds, steps, budget);
+}
+
 }  // namespace
 
 TEST_CASE("Search: finds a minimum inside the box to its final steps, within the budget") {
-    Bowl bowl{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}};
-    const SearchResult r = best_neighbour_search(std::ref(bowl), forever, origin, box, steps, 2000);
-    CHECK(r.stop == SearchStop::converged);
-    CHECK(r.evaluations == bowl.calls);
-    CHECK(r.evaluations <= 2000);
-    for (int k = 0; k < 6; ++k) {
-        CAPTURE(k);
-        CHECK(std::abs(r.x[k] - bowl.m[k]) < 4 * steps.final[k]);
-        CHECK_FALSE(r.at_bound[k]);
+    for (Which which : both) {
+        CAPTURE(int(which));
+        Bowl bowl{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}};
+        const SearchResult r = search(which, std::ref(bowl), forever, origin, box, 2000);
+        CHECK(r.stop == SearchStop::converged);
+        CHECK(r.evaluations == bowl.calls);
+        CHECK(r.evaluations <= 2000);
+        for (int k = 0; k < 6; ++k) {
+            CAPTURE(k);
+            CHECK(std::abs(r.x[k] - bowl.m[k]) < 4 * steps.final[k]);
+            CHECK_FALSE(r.at_bound[k]);
+        }
     }
 }
 
 TEST_CASE("Search: a minimum beyond a bound ends on that bound and says so") {
-    Bowl bowl{{0, 0, 7.5, 0, -14, 0}};
-    const SearchResult r = best_neighbour_search(std::ref(bowl), forever, origin, box, steps, 2000);
-    CHECK(r.stop == SearchStop::converged);
-    CHECK(r.x[2] == box.hi[2]);
-    CHECK(r.x[4] == box.lo[4]);
-    CHECK(r.at_bound[2]);
-    CHECK(r.at_bound[4]);
-    CHECK_FALSE(r.at_bound[0]);
+    for (Which which : both) {
+        CAPTURE(int(which));
+        Bowl bowl{{0, 0, 7.5, 0, -14, 0}};
+        const SearchResult r = search(which, std::ref(bowl), forever, origin, box, 2000);
+        CHECK(r.stop == SearchStop::converged);
+        // On it (best-neighbour), or closer than a final step (a simplex's shrunk vertex).
+        CHECK(box.hi[2] - r.x[2] < steps.final[2]);
+        CHECK(r.x[4] - box.lo[4] < steps.final[4]);
+        if (which == Which::best_neighbour) CHECK(r.x[2] == box.hi[2]);
+        CHECK(r.at_bound[2]);
+        CHECK(r.at_bound[4]);
+        CHECK_FALSE(r.at_bound[0]);
+    }
 }
 
 TEST_CASE("Search: the evaluation budget is never exceeded and the path is the same every time") {
-    for (int budget : {1, 2, 7, 13, 50}) {
-        CAPTURE(budget);
-        Bowl first{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}}, second = first;
-        const SearchResult a = best_neighbour_search(std::ref(first), forever, origin, box, steps, budget);
-        const SearchResult b = best_neighbour_search(std::ref(second), forever, origin, box, steps, budget);
-        CHECK(first.calls <= budget);
-        CHECK(a.evaluations == first.calls);
-        CHECK(a.stop == SearchStop::evaluation_budget);
-        for (int k = 0; k < 6; ++k) CHECK(a.x[k] == b.x[k]);
-        CHECK(a.cost == b.cost);
-    }
+    for (Which which : both)
+        for (int budget : {1, 2, 7, 13, 50}) {
+            CAPTURE(int(which));
+            CAPTURE(budget);
+            Bowl first{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}}, second = first;
+            const SearchResult a = search(which, std::ref(first), forever, origin, box, budget);
+            const SearchResult b = search(which, std::ref(second), forever, origin, box, budget);
+            CHECK(first.calls == budget);
+            CHECK(a.evaluations == first.calls);
+            CHECK(a.stop == SearchStop::evaluation_budget);
+            for (int k = 0; k < 6; ++k) CHECK(a.x[k] == b.x[k]);
+            CHECK(a.cost == b.cost);
+            // The best pose evaluated is the one returned.
+            Bowl check = first;
+            double at_x;
+            check(a.x, &at_x);
+            CHECK(at_x == a.cost);
+        }
 }
 
 TEST_CASE("Search: the caller's stop check ends it between rounds") {
     Bowl bowl{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}};
     int rounds = 0;
-    const SearchResult r = best_neighbour_search(
-        std::ref(bowl), [&rounds] { return ++rounds <= 3; }, origin, box, steps, 2000);
+    const SearchResult r = search(Which::best_neighbour, std::ref(bowl), [&rounds] { return ++rounds <= 3; }, origin,
+                                  box, 2000);
     CHECK(r.stop == SearchStop::stopped);
     CHECK(r.evaluations <= 1 + 3 * 12);
+    // Nelder-Mead: the first simplex (7 points), then at most reflection, contraction and a
+    // shrink of 6 per iteration.
+    Bowl simplex{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}};
+    int iterations = 0;
+    const SearchResult n = search(Which::nelder_mead, std::ref(simplex), [&iterations] { return ++iterations <= 3; },
+                                  origin, box, 2000);
+    CHECK(n.stop == SearchStop::stopped);
+    CHECK(iterations == 4);
+    CHECK(n.evaluations <= 7 + 3 * (2 + 6));
 }
 
 TEST_CASE("Search: undefined points never win, an undefined start is reported") {
-    Bowl bowl{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}};
-    // Undefined where tx > 2: the search must stay at tx <= 2 and still settle the others.
-    const auto partly = [&bowl](const double x[6], double *out) { return x[3] <= 2.0 && bowl(x, out); };
-    const SearchResult r = best_neighbour_search(partly, forever, origin, box, steps, 4000);
-    CHECK(r.stop == SearchStop::converged);
-    CHECK(r.x[3] <= 2.0);
-    CHECK(std::abs(r.x[5] - 8.9) < 0.1);
-    const auto nowhere = [](const double *, double *) { return false; };
-    const SearchResult none = best_neighbour_search(nowhere, forever, origin, box, steps, 100);
-    CHECK(none.stop == SearchStop::undefined_start);
-    CHECK(none.evaluations == 1);
+    for (Which which : both) {
+        CAPTURE(int(which));
+        Bowl bowl{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}};
+        // Undefined where tx > 2: the search must stay at tx <= 2 and still settle the others.
+        const auto partly = [&bowl](const double x[6], double *out) { return x[3] <= 2.0 && bowl(x, out); };
+        const SearchResult r = search(which, partly, forever, origin, box, 4000);
+        CHECK(r.stop == SearchStop::converged);
+        CHECK(r.x[3] <= 2.0);
+        CHECK(std::abs(r.x[5] - 8.9) < 0.1);
+        const auto nowhere = [](const double *, double *) { return false; };
+        const SearchResult none = search(which, nowhere, forever, origin, box, 100);
+        CHECK(none.stop == SearchStop::undefined_start);
+        CHECK(none.evaluations == 1);
+    }
+}
+
+TEST_CASE("Search: fixed parameters (lo == hi) stay where they were put, and are not at a bound") {
+    for (Which which : both) {
+        CAPTURE(int(which));
+        PoseBounds fixed = box;
+        fixed.lo[1] = fixed.hi[1] = 0.5;
+        fixed.lo[3] = fixed.hi[3] = -1.0;
+        Bowl bowl{{1.3, -2.1, 0.4, 3.7, -6.2, 8.9}};
+        const SearchResult r = search(which, std::ref(bowl), forever, origin, fixed, 4000);
+        CHECK(r.stop == SearchStop::converged);
+        CHECK(r.x[1] == 0.5);
+        CHECK(r.x[3] == -1.0);
+        CHECK_FALSE(r.at_bound[1]);
+        CHECK_FALSE(r.at_bound[3]);
+        CHECK(std::abs(r.x[5] - 8.9) < 0.1);
+        // Nothing free: the start is the answer, after one evaluation.
+        PoseBounds none;
+        for (int k = 0; k < 6; ++k) none.lo[k] = none.hi[k] = 0.25;
+        const SearchResult still = search(which, std::ref(bowl), forever, origin, none, 100);
+        CHECK(still.stop == SearchStop::converged);
+        CHECK(still.evaluations == 1);
+        for (int k = 0; k < 6; ++k) CHECK(still.x[k] == 0.25);
+    }
 }
 
 TEST_CASE("Firmness: a known Hessian, a flat cost, and fixed parameters") {

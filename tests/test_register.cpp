@@ -2,6 +2,7 @@
 // budgets kept, degenerate inputs and bad parameters reported, the same pose for any thread count.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -52,12 +53,15 @@ drr_register_params params(int32_t measure, int max_evaluations = 2000) {
     p.measure = measure;
     p.method = DRR_METHOD_SIDDON;
     p.views = 2;
+    p.optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
+    p.levels = 1;
     for (int k = 0; k < 6; ++k) {
         p.search.lo[k] = k < 3 ? -5.0 : -10.0;
         p.search.hi[k] = k < 3 ? 5.0 : 10.0;
         p.initial_step[k] = k < 3 ? 2.0 : 4.0;
         p.final_step[k] = k < 3 ? 0.02 : 0.04;
     }
+    p.firmness = measure != DRR_MEASURE_MUTUAL_INFORMATION;
     p.max_evaluations = max_evaluations;
     return p;
 }
@@ -85,29 +89,113 @@ drr_register_result run(Setup &s, const std::vector<std::vector<float>> &images,
 TEST_CASE("Registration recovers a known pose from noise-free Siddon radiographs of two views") {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION})
+        for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD})
+            for (int32_t levels : {1, 2}) {
+                CAPTURE(measure);
+                CAPTURE(optimizer);
+                CAPTURE(levels);
+                drr_register_params p = params(measure);
+                p.optimizer = optimizer;
+                p.levels = levels;
+                const drr_register_result r = run(s, images, p);
+                CHECK(r.outcome == DRR_REGISTER_CONVERGED);
+                CHECK(r.levels == levels);
+                CHECK(r.level == 0);
+                CHECK(r.evaluations <= 2000);
+                CHECK(r.drrs == 2 * r.evaluations);
+                // The binned level did part of the work (and only with two levels).
+                CHECK((r.coarse_evaluations > 0) == (levels == 2));
+                CHECK(r.coarse_evaluations < r.evaluations);
+                CHECK(r.similarity > 0.999);
+                for (int k = 0; k < 6; ++k) {
+                    CAPTURE(k);
+                    CHECK(pose_error(r.pose, truth, k) < 0.1);
+                }
+            }
+}
+
+TEST_CASE("Registration with masks, coarse to fine: the masked-out pixels do not count at any level") {
+    Setup s;
+    std::vector<std::vector<float>> images = s.radiographs(truth);
+    // View 1's left third is garbage (a bright block) and masked out; so is one pixel of view 0.
+    std::vector<uint8_t> mask0(images[0].size(), 1), mask1(images[1].size(), 1);
+    mask0[std::size_t(rows / 2) * cols + cols / 2] = 0;
+    for (int b = 0; b < rows; ++b)
+        for (int a = 0; a < cols / 3; ++a) {
+            images[1][std::size_t(b) * cols + a] = 50.0f;
+            mask1[std::size_t(b) * cols + a] = 0;
+        }
+    const uint8_t *masks[2] = {mask0.data(), mask1.data()};
     for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION}) {
         CAPTURE(measure);
-        const drr_register_result r = run(s, images, params(measure));
+        drr_register_params p = params(measure);
+        p.optimizer = DRR_OPTIMIZER_NELDER_MEAD;
+        p.levels = 2;
+        p.masks = masks;
+        const drr_register_result r = run(s, images, p);
         CHECK(r.outcome == DRR_REGISTER_CONVERGED);
-        CHECK(r.evaluations <= 2000);
-        CHECK(r.drrs <= 2 * r.evaluations);
-        CHECK(r.similarity > 0.999);
+        CHECK(r.coarse_evaluations > 0);
         for (int k = 0; k < 6; ++k) {
             CAPTURE(k);
-            CHECK(pose_error(r.pose, truth, k) < 0.1);
+            CHECK(pose_error(r.pose, truth, k) < 0.15);
         }
+        // Without the masks the block pulls the pose away.
+        p.masks = nullptr;
+        const drr_register_result unmasked = run(s, images, p);
+        double worst = 0.0;
+        for (int k = 0; k < 6; ++k) worst = std::max(worst, pose_error(unmasked.pose, truth, k));
+        CHECK(worst > 0.15);
     }
+}
+
+TEST_CASE("Registration runs only the levels the images support") {
+    Setup s;
+    const std::vector<std::vector<float>> images = s.radiographs(truth);
+    // 40 x 36 pixels: binned once 20 x 18, twice 10 x 9 (below DRR_MIN_LEVEL_PIXELS).
+    drr_register_params p = params(DRR_MEASURE_NCC);
+    p.levels = 3;
+    const drr_register_result r = run(s, images, p);
+    CHECK(r.levels == 2);
+    CHECK(r.outcome == DRR_REGISTER_CONVERGED);
+    // A radiograph whose contrast lives in single pixels (a checkerboard) is flat when binned:
+    // full resolution only.
+    std::vector<std::vector<float>> checkers = images;
+    for (int b = 0; b < rows; ++b)
+        for (int a = 0; a < cols; ++a) checkers[1][std::size_t(b) * cols + a] = float((a + b) % 2);
+    p.max_evaluations = 40;
+    const drr_register_result flat = run(s, checkers, p);
+    CHECK(flat.levels == 1);
+    CHECK(flat.coarse_evaluations == 0);
+    CHECK(flat.outcome == DRR_REGISTER_EVALUATION_BUDGET);
 }
 
 TEST_CASE("Registration keeps its evaluation and time budgets") {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
-    for (int budget : {1, 5, 30}) {
-        const drr_register_result r = run(s, images, params(DRR_MEASURE_NCC, budget));
-        CHECK(r.outcome == DRR_REGISTER_EVALUATION_BUDGET);
-        CHECK(r.evaluations <= budget);
-        CHECK(r.drrs <= 2 * budget);
-    }
+    for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD})
+        for (int32_t levels : {1, 2, 3})
+            for (int budget : {1, 5, 30, 70}) {
+                CAPTURE(optimizer);
+                CAPTURE(levels);
+                CAPTURE(budget);
+                drr_register_params p = params(DRR_MEASURE_NCC, budget);
+                p.optimizer = optimizer;
+                p.levels = levels;
+                p.firmness = 0;
+                const drr_register_result r = run(s, images, p);
+                CHECK(r.outcome == DRR_REGISTER_EVALUATION_BUDGET);
+                CHECK(r.evaluations == budget);
+                CHECK(r.coarse_evaluations <= budget);
+                CHECK(r.drrs == 2 * budget);
+                // With the probes: their evaluations come out of the same budget.
+                if (budget > DRR_FIRMNESS_EVALUATIONS) {
+                    p.firmness = 1;
+                    const drr_register_result f = run(s, images, p);
+                    CHECK(f.outcome == DRR_REGISTER_EVALUATION_BUDGET);
+                    CHECK(f.evaluations <= budget);
+                }
+            }
     // A clock that advances one second each time it is read: the budget of 3 s ends the search
     // after a few rounds, between rounds.
     struct Ticks {
@@ -154,9 +242,12 @@ TEST_CASE("Registration: the same pose and similarity, bit for bit, for 1 and 3 
     const std::vector<std::vector<float>> images = one.radiographs(truth);
     for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
         CAPTURE(measure);
-        // To convergence and through the firmness probes (NCC and GC).
-        const drr_register_result a = run(one, images, params(measure, 3000));
-        const drr_register_result b = run(three, images, params(measure, 3000));
+        // To convergence and through the firmness probes (NCC and GC), with either optimizer, coarse to fine.
+        drr_register_params p = params(measure, 3000);
+        p.optimizer = measure == DRR_MEASURE_GRADIENT_CORRELATION ? DRR_OPTIMIZER_NELDER_MEAD : DRR_OPTIMIZER_BEST_NEIGHBOUR;
+        p.levels = measure == DRR_MEASURE_NCC ? 1 : 2;
+        const drr_register_result a = run(one, images, p);
+        const drr_register_result b = run(three, images, p);
         CHECK(a.outcome == DRR_REGISTER_CONVERGED);
         CHECK(a.probed == (measure != DRR_MEASURE_MUTUAL_INFORMATION));
         CHECK(std::memcmp(&a.pose, &b.pose, sizeof a.pose) == 0);
@@ -203,6 +294,25 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
     p = params(DRR_MEASURE_NCC);
     p.max_evaluations = 0;
     refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_NCC);
+    p.max_evaluations = DRR_FIRMNESS_EVALUATIONS;  // no room for a search beside the probes
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p.firmness = 2;
+    p.max_evaluations = 100;
+    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    p = params(DRR_MEASURE_MUTUAL_INFORMATION);
+    p.firmness = 1;  // a binned measure's curvature is noise
+    refused(s.mem.ctx, p, DRR_ERR_UNSUPPORTED);
+    for (int32_t optimizer : {0, 3}) {
+        p = params(DRR_MEASURE_NCC);
+        p.optimizer = optimizer;
+        refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    }
+    for (int32_t levels : {0, DRR_MAX_REGISTER_LEVELS + 1}) {
+        p = params(DRR_MEASURE_NCC);
+        p.levels = levels;
+        refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    }
     p = params(DRR_MEASURE_NCC);
     p.max_seconds = 1.0;  // without a clock
     refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
@@ -278,12 +388,19 @@ TEST_CASE("Registration says which parameters the views hold weakly: with one vi
     const drr_register_result both = run(two, two.radiographs(truth), params(DRR_MEASURE_NCC));
     REQUIRE(both.probed == 1);
     CHECK(both.weak == 0u);
-    // A budget without room for the probes leaves them out.
+    // A search that runs out of evaluations is still probed: the probes' evaluations were kept.
     const drr_register_result tight = run(two, two.radiographs(truth), params(DRR_MEASURE_NCC, both.evaluations - 20));
-    CHECK(tight.outcome == DRR_REGISTER_CONVERGED);
-    CHECK(tight.probed == 0);
-    CHECK(tight.weak == 0u);
-    CHECK(tight.evaluations <= both.evaluations - 20);
+    CHECK(tight.outcome == DRR_REGISTER_EVALUATION_BUDGET);
+    CHECK(tight.probed == 1);
+    CHECK(tight.evaluations == both.evaluations - 20);
+    // Without firmness asked for: no probes, nothing weak.
+    drr_register_params unprobed = params(DRR_MEASURE_NCC);
+    unprobed.firmness = 0;
+    const drr_register_result quick = run(two, two.radiographs(truth), unprobed);
+    CHECK(quick.outcome == DRR_REGISTER_CONVERGED);
+    CHECK(quick.probed == 0);
+    CHECK(quick.weak == 0u);
+    CHECK(quick.evaluations == both.evaluations - DRR_FIRMNESS_EVALUATIONS);
 }
 
 TEST_CASE("Registration refuses radiographs with NaN or infinite pixels, masked out or not") {

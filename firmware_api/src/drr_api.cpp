@@ -3,6 +3,7 @@
 
 #include "core/checksum.hpp"
 #include "core/context.hpp"
+#include "core/firmness.hpp"
 #include "core/geometry.hpp"
 #include "core/types.hpp"
 
@@ -39,7 +40,11 @@ static_assert(DRR_MEASURE_NCC == int(drr::Measure::ncc) &&
                   DRR_REGISTER_EVALUATION_BUDGET == int(drr::RegisterOutcome::evaluation_budget) &&
                   DRR_REGISTER_TIME_BUDGET == int(drr::RegisterOutcome::time_budget) &&
                   DRR_REGISTER_AT_BOUND == int(drr::RegisterOutcome::at_bound) &&
-                  DRR_REGISTER_DEGENERATE == int(drr::RegisterOutcome::degenerate),
+                  DRR_REGISTER_DEGENERATE == int(drr::RegisterOutcome::degenerate) &&
+                  DRR_OPTIMIZER_BEST_NEIGHBOUR == int(drr::Optimizer::best_neighbour) &&
+                  DRR_OPTIMIZER_NELDER_MEAD == int(drr::Optimizer::nelder_mead) &&
+                  DRR_MAX_REGISTER_LEVELS == drr::max_register_levels &&
+                  DRR_FIRMNESS_EVALUATIONS == drr::firmness_evaluations && DRR_MIN_LEVEL_PIXELS == drr::min_level_pixels,
               "registration constants must agree");
 static_assert(DRR_VOXEL_I16_HU == int(drr::VoxelType::i16_hu) && DRR_VOXEL_F32_MU == int(drr::VoxelType::f32_mu),
               "voxel types must agree");
@@ -342,6 +347,10 @@ drr_status drr_register(drr_context *ctx, const float *const radiographs[], cons
         p.steps.initial[k] = params->initial_step[k];
         p.steps.final[k] = params->final_step[k];
     }
+    p.optimizer = drr::Optimizer(params->optimizer);
+    p.levels = params->levels;
+    if (params->firmness != 0 && params->firmness != 1) return DRR_ERR_ARGUMENT;
+    p.firmness = params->firmness == 1;
     p.max_evaluations = params->max_evaluations;
     p.max_seconds = params->max_seconds;
     p.clock = params->clock;
@@ -353,6 +362,9 @@ drr_status drr_register(drr_context *ctx, const float *const radiographs[], cons
     out->pose = drr_pose{r.pose.rx_deg, r.pose.ry_deg, r.pose.rz_deg, r.pose.tx_mm, r.pose.ty_mm, r.pose.tz_mm};
     out->similarity = r.similarity;
     out->evaluations = r.evaluations;
+    out->coarse_evaluations = r.coarse_evaluations;
+    out->levels = r.levels;
+    out->level = r.level;
     out->drrs = r.drrs;
     out->seconds = r.seconds;
     out->outcome = int32_t(r.outcome);

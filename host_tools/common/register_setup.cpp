@@ -18,6 +18,9 @@ drr_register_params scene_register_params(const Scene &scene, int32_t measure, i
     p.measure = measure;
     p.method = method;
     p.views = views;
+    p.optimizer = default_optimizer;
+    p.levels = default_register_levels;
+    p.firmness = measure != DRR_MEASURE_MUTUAL_INFORMATION && max_evaluations > DRR_FIRMNESS_EVALUATIONS;
     p.search = scene.search;
     for (int k = 0; k < 6; ++k) {
         p.initial_step[k] = k < 3 ? 2.0 : 4.0;
@@ -48,6 +51,16 @@ int32_t measure_from_name(const std::string &name) {
 
 const char *measure_name(int32_t measure) {
     return measure == DRR_MEASURE_NCC ? "ncc" : measure == DRR_MEASURE_GRADIENT_CORRELATION ? "gc" : "mi";
+}
+
+int32_t optimizer_from_name(const std::string &name) {
+    if (name == "best-neighbour") return DRR_OPTIMIZER_BEST_NEIGHBOUR;
+    if (name == "nelder-mead") return DRR_OPTIMIZER_NELDER_MEAD;
+    throw std::invalid_argument("unknown optimizer '" + name + "' (best-neighbour or nelder-mead)");
+}
+
+const char *optimizer_name(int32_t optimizer) {
+    return optimizer == DRR_OPTIMIZER_NELDER_MEAD ? "nelder-mead" : "best-neighbour";
 }
 
 const char *outcome_name(int32_t outcome) {

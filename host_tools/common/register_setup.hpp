@@ -11,8 +11,14 @@ namespace drr::tools {
 // Joint histogram bins the tools configure for mutual information.
 inline constexpr int register_histogram_bins = 64;
 
-// The scene's search space, steps from 2 degrees / 4 mm down to 0.05 degrees / 0.1 mm, at most
-// max_evaluations poses, no time budget.
+// The optimiser and levels the tools use unless told otherwise (README, "Registration": chosen by
+// drr-register-bench).
+inline constexpr int32_t default_optimizer = DRR_OPTIMIZER_NELDER_MEAD;
+inline constexpr int default_register_levels = 3;
+
+// The scene's search space, steps from 2 degrees / 4 mm down to 0.05 degrees / 0.1 mm, the default
+// optimiser and levels, firmness measured (not with mutual information, nor when max_evaluations
+// leaves no room for it), at most max_evaluations poses, no time budget.
 drr_register_params scene_register_params(const Scene &scene, int32_t measure, int32_t method, int views,
                                           int max_evaluations);
 
@@ -25,6 +31,9 @@ double steady_seconds(void *unused);
 // DRR_MEASURE_* from "ncc", "gc" (gradient correlation) or "mi"; throws std::invalid_argument.
 int32_t measure_from_name(const std::string &name);
 const char *measure_name(int32_t measure);
+// DRR_OPTIMIZER_* from "best-neighbour" or "nelder-mead"; throws std::invalid_argument.
+int32_t optimizer_from_name(const std::string &name);
+const char *optimizer_name(int32_t optimizer);
 // "converged", "evaluation budget", ... for DRR_REGISTER_*.
 const char *outcome_name(int32_t outcome);
 

@@ -112,13 +112,13 @@ Status Context::render(int view, Method method, const Pose &pose, float *image, 
     return draw(view, method, pose, image);
 }
 
-Status Context::draw(int view, Method method, const Pose &pose, float *image) {
+Status Context::draw(int view, const ViewDesc &imager, Method method, const Pose &pose, float *image) {
     RenderJob job;
     job.grid = &grid_;
     job.clip = tissue_;
     job.method = method;
     job.trilinear_step_mm = trilinear_step_mm_;
-    job.fan = ray_fan_in_ct(views()[view], pose, isocenter());
+    job.fan = ray_fan_in_ct(imager, pose, isocenter());
     Slab slab;
     if (method == Method::lightfield) {
         const Status planned = plan_lightfield(view, job.fan, &slab, &job.lightfield);

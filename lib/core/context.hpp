@@ -76,12 +76,21 @@ private:
         return reinterpret_cast<float *>(reinterpret_cast<char *>(this) + layout_.drr_images) +
                std::size_t(view) * std::size_t(config_.max_cols) * std::size_t(config_.max_rows);
     }
+    template <typename T>
+    T *at(std::size_t offset) {
+        return reinterpret_cast<T *>(reinterpret_cast<char *>(this) + offset);
+    }
     bool has_lightfield() const { return (config_.features & feature_lightfield) != 0; }
     Vec3 isocenter() const { return vec(isocenter_ct_mm_); }
     // Status::ok when `method` is known and configured.
     Status check_method(Method method) const;
     // Renders view `view` (set, with a volume; method checked) into `image` (cols * rows floats).
-    Status draw(int view, Method method, const Pose &pose, float *image);
+    Status draw(int view, Method method, const Pose &pose, float *image) {
+        return draw(view, views()[view], method, pose, image);
+    }
+    // The same with the view's imager replaced by `imager` (a binned one, whose rays lie in the
+    // same detector area, so the view's slab covers them too): imager.cols * imager.rows floats.
+    Status draw(int view, const ViewDesc &imager, Method method, const Pose &pose, float *image);
     // Checks common to the slab calls: the feature, the view index; then volume and view set.
     Status check_slab_call(int view) const;
     // The checks of a whole blob shared by attach and load: header, length, payload checksum,

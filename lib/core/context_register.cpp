@@ -2,9 +2,11 @@
 // the search.
 #include <cmath>
 
+#include "binning.hpp"
 #include "context.hpp"
 #include "firmness.hpp"
 #include "geometry.hpp"
+#include "nelder_mead.hpp"
 #include "registration.hpp"
 
 namespace drr {
@@ -31,7 +33,10 @@ Status check_register_params(const RegisterParams &p) {
         const Status status = check_pose(pose_of(x));
         if (status != Status::ok) return status;
     }
+    if (p.optimizer != Optimizer::best_neighbour && p.optimizer != Optimizer::nelder_mead) return Status::argument;
+    if (p.levels < 1 || p.levels > max_register_levels) return Status::argument;
     if (p.max_evaluations < 1) return Status::argument;
+    if (p.firmness && p.max_evaluations <= firmness_evaluations) return Status::argument;
     if (!std::isfinite(p.max_seconds)) return Status::not_finite;
     if (p.max_seconds < 0.0 || (p.max_seconds > 0.0 && p.clock == nullptr)) return Status::argument;
     return Status::ok;
@@ -58,6 +63,8 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
     status = check_method(p.method);
     if (status != Status::ok) return status;
     if (p.measure == Measure::mutual_information && config_.histogram_bins == 0) return Status::unsupported;
+    // A binned measure is not smooth at the probes' scale: its curvatures would be noise.
+    if (p.measure == Measure::mutual_information && p.firmness) return Status::unsupported;
     status = check_pose(start);
     if (status != Status::ok) return status;
     if (!has_volume_) return Status::state;
@@ -75,67 +82,143 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
     }
 
     SimilarityWorkspace ws;
-    ws.band_sums = reinterpret_cast<double *>(reinterpret_cast<char *>(this) + layout_.band_sums);
-    ws.histograms = layout_.histograms == 0
-                        ? nullptr
-                        : reinterpret_cast<std::uint32_t *>(reinterpret_cast<char *>(this) + layout_.histograms);
+    ws.band_sums = at<double>(layout_.band_sums);
+    ws.histograms = layout_.histograms == 0 ? nullptr : at<std::uint32_t>(layout_.histograms);
     ws.bins = config_.histogram_bins;
-    // Gradient correlation: each radiograph's Sobel derivatives once, not once per evaluation.
+
+    // Level 0 is the caller's radiographs; level l >= 1 bins level l - 1 2 x 2 into the context's
+    // coarse buffers (view v's levels at offsets sized for max_cols x max_rows).
     const std::size_t plane = std::size_t(config_.max_cols) * std::size_t(config_.max_rows);
-    float *gradients = reinterpret_cast<float *>(reinterpret_cast<char *>(this) + layout_.radiograph_gradients);
-    const bool cached = p.measure == Measure::gradient_correlation;
-    if (cached)
+    const std::size_t coarse = coarse_pixels(config_.max_cols, config_.max_rows);
+    const auto coarse_at = [&](int v, int l) {
+        return std::size_t(v) * coarse + coarse_level_offset(config_.max_cols, config_.max_rows, l);
+    };
+    float *const coarse_images = at<float>(layout_.coarse_radiographs);
+    std::uint8_t *const coarse_masks = at<std::uint8_t>(layout_.coarse_masks);
+    const auto level_image = [&](int v, int l) -> const float * {
+        return l == 0 ? p.radiographs[v] : coarse_images + coarse_at(v, l);
+    };
+    const auto level_mask = [&](int v, int l) -> const std::uint8_t * {
+        if (p.masks == nullptr || p.masks[v] == nullptr) return nullptr;
+        return l == 0 ? p.masks[v] : coarse_masks + coarse_at(v, l);
+    };
+    const auto level_imager = [&](int v, int l) {
+        ViewDesc imager = views()[v];
+        for (int i = 0; i < l && i < max_register_levels; ++i) imager = binned_imager(imager);
+        return imager;
+    };
+    const auto level_fits = [&](int l) {
+        for (int v = 0; v < p.views; ++v)
+            if ((views()[v].cols >> l) < min_level_pixels || (views()[v].rows >> l) < min_level_pixels) return false;
+        return true;
+    };
+    int levels = 1;
+    while (levels < p.levels && level_fits(levels)) ++levels;
+    for (int l = 1; l < levels; ++l)
         for (int v = 0; v < p.views; ++v) {
-            const ViewDesc &view = views()[v];
-            float *gx = gradients + std::size_t(2 * v) * plane;
-            sobel_image(p.radiographs[v], view.cols, view.rows, gx,
-                        gx + std::size_t(view.cols) * std::size_t(view.rows));
+            const ViewDesc finer = level_imager(v, l - 1);
+            bin_image(level_image(v, l - 1), level_mask(v, l - 1), finer.cols, finer.rows,
+                      coarse_images + coarse_at(v, l), coarse_masks + coarse_at(v, l));
         }
-    const auto image_pair = [&](int v, const float *drr) {
-        const ViewDesc &view = views()[v];
-        ImagePair pair{drr, p.radiographs[v], p.masks ? p.masks[v] : nullptr, view.cols, view.rows};
-        if (cached) pair.b_gradients = gradients + std::size_t(2 * v) * plane;
+    // Gradient correlation: each radiograph's Sobel derivatives once per level, not once per evaluation.
+    const bool cached = p.measure == Measure::gradient_correlation;
+    const auto level_gradients = [&](int v, int l) {
+        float *view_gradients = at<float>(layout_.radiograph_gradients) + std::size_t(v) * 2 * (plane + coarse);
+        return l == 0 ? view_gradients
+                      : view_gradients + 2 * (plane + coarse_level_offset(config_.max_cols, config_.max_rows, l));
+    };
+    if (cached)
+        for (int l = 0; l < levels; ++l)
+            for (int v = 0; v < p.views; ++v) {
+                const ViewDesc imager = level_imager(v, l);
+                float *gx = level_gradients(v, l);
+                sobel_image(level_image(v, l), imager.cols, imager.rows, gx,
+                            gx + std::size_t(imager.cols) * std::size_t(imager.rows));
+            }
+    const auto image_pair = [&](int v, int l, const float *drr) {
+        const ViewDesc imager = level_imager(v, l);
+        ImagePair pair{drr, level_image(v, l), level_mask(v, l), imager.cols, imager.rows};
+        if (cached) pair.b_gradients = level_gradients(v, l);
         return pair;
     };
     const double started = p.clock ? p.clock(p.clock_user) : 0.0;
     if (!std::isfinite(started)) return Status::not_finite;  // a clock that cannot tell the time
     RegisterResult result;
 
-    // A radiograph without contrast (blank, saturated) matches every pose alike.
-    for (int v = 0; v < p.views; ++v) {
-        double self;
-        if (!similarity(p.measure, image_pair(v, p.radiographs[v]), ws, config_.threads, &self)) {
-            result.pose = start;
-            result.outcome = RegisterOutcome::degenerate;
-            result.seconds = p.clock ? p.clock(p.clock_user) - started : 0.0;
-            *out = result;
-            return Status::ok;
+    // A radiograph without contrast (blank, saturated) matches every pose alike. A binned level
+    // without it (contrast only in single pixels) is left out, with the levels above it.
+    for (int l = 0; l < levels; ++l) {
+        bool contrast = true;
+        for (int v = 0; v < p.views && contrast; ++v) {
+            double self;
+            contrast = similarity(p.measure, image_pair(v, l, level_image(v, l)), ws, config_.threads, &self);
         }
+        if (contrast) continue;
+        if (l > 0) {
+            levels = l;
+            break;
+        }
+        result.pose = start;
+        result.outcome = RegisterOutcome::degenerate;
+        result.seconds = p.clock ? p.clock(p.clock_user) - started : 0.0;
+        *out = result;
+        return Status::ok;
     }
+    result.levels = levels;
 
-    int drrs = 0;
+    int drrs = 0, level = levels - 1;
     const auto cost = [&](const double x[pose_parameters], double *c) {
         const Pose pose = pose_of(x);
         double sum = 0.0;
         for (int v = 0; v < p.views; ++v) {
             float *drr = drr_image(v);
             ++drrs;
-            if (draw(v, p.method, pose, drr) != Status::ok) return false;  // out of the slab's range
+            if (draw(v, level_imager(v, level), p.method, pose, drr) != Status::ok) return false;  // out of the slab
             double s;
-            if (!similarity(p.measure, image_pair(v, drr), ws, config_.threads, &s)) return false;
+            if (!similarity(p.measure, image_pair(v, level, drr), ws, config_.threads, &s)) return false;
             sum += s;
         }
         *c = -sum / double(p.views);
         return true;
     };
     const auto keep_going = [&] { return p.max_seconds <= 0.0 || p.clock(p.clock_user) - started < p.max_seconds; };
-    const double x0[pose_parameters] = {start.rx_deg, start.ry_deg, start.rz_deg,
-                                        start.tx_mm,  start.ty_mm,  start.tz_mm};
-    const SearchResult found = best_neighbour_search(cost, keep_going, x0, p.bounds, p.steps, p.max_evaluations);
+
+    // Coarse to fine: level l ends at final steps 4^l times the caller's (a binned pixel is twice
+    // as wide, the position it gives about four times as coarse as the final one), and the next
+    // level starts at the steps the one before ended at, from its pose.
+    double x[pose_parameters] = {start.rx_deg, start.ry_deg, start.rz_deg, start.tx_mm, start.ty_mm, start.tz_mm};
+    SearchResult found{};
+    found.stop = SearchStop::converged;
+    // The probes' evaluations are kept back: a search that spends its budget (one view, a long
+    // flat valley) is the one whose weak directions matter most.
+    const int search_budget = p.max_evaluations - (p.firmness ? firmness_evaluations : 0);
+    int used = 0;
+    for (level = levels - 1; level >= 0; --level) {
+        if (used >= search_budget) {
+            found.stop = SearchStop::evaluation_budget;  // nothing left for this level
+            break;
+        }
+        const double scale = double(1 << (2 * level));
+        PoseSteps steps;
+        for (int k = 0; k < pose_parameters; ++k) {
+            steps.final[k] = std::fmin(p.steps.initial[k], p.steps.final[k] * scale);
+            steps.initial[k] = level == levels - 1 ? p.steps.initial[k]
+                                                   : std::fmin(p.steps.initial[k], p.steps.final[k] * scale * 4.0);
+        }
+        found = p.optimizer == Optimizer::nelder_mead
+                    ? nelder_mead_search(cost, keep_going, x, p.bounds, steps, search_budget - used)
+                    : best_neighbour_search(cost, keep_going, x, p.bounds, steps, search_budget - used);
+        used += found.evaluations;
+        if (level > 0) result.coarse_evaluations += found.evaluations;
+        if (found.stop != SearchStop::converged) break;
+        for (int k = 0; k < pose_parameters; ++k) x[k] = found.x[k];
+    }
+    result.level = level < 0 ? 0 : level;
+    level = result.level;
 
     // A start without a defined cost leaves the pose as the caller gave it.
     result.pose = found.stop == SearchStop::undefined_start ? start : pose_of(found.x);
-    result.evaluations = found.evaluations;
+    result.evaluations = used;
     for (int k = 0; k < pose_parameters; ++k)
         if (found.at_bound[k]) result.at_bound |= 1u << k;
     switch (found.stop) {
@@ -147,10 +230,9 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
             break;
     }
     result.similarity = found.stop == SearchStop::undefined_start ? 0.0 : -found.cost;
-    // Only after convergence, with room in both budgets. Not for mutual information: a binned
-    // measure is not smooth at the probes' scale, its curvatures would be noise.
-    if (found.stop == SearchStop::converged && found.evaluations + firmness_evaluations <= p.max_evaluations &&
-        p.measure != Measure::mutual_information && keep_going()) {
+    // At the pose found at full resolution, converged or out of evaluations, with time left.
+    if (p.firmness && level == 0 &&
+        (found.stop == SearchStop::converged || found.stop == SearchStop::evaluation_budget) && keep_going()) {
         double step[pose_parameters], mm_per_unit[pose_parameters];
         const double mm_per_degree = tissue_radius_mm() * (M_PI / 180.0);
         for (int k = 0; k < pose_parameters; ++k) {

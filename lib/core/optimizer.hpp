@@ -33,8 +33,19 @@ struct SearchResult {
     double cost;
     int evaluations;
     SearchStop stop;
-    bool at_bound[pose_parameters];  // the parameter ended on a bound of the box (never a fixed one, lo == hi)
+    bool at_bound[pose_parameters];  // the parameter ended within a final step of a bound (never a fixed one)
 };
+
+inline double clamp_to(const PoseBounds &box, int k, double x) { return std::fmin(box.hi[k], std::fmax(box.lo[k], x)); }
+
+// Sets r->at_bound from r->x: within a final step of a bound, closer than the search resolves
+// (a simplex's best vertex may be a shrunk one, a hair inside the bound it pressed against). A
+// parameter the caller fixed (lo == hi) is where it was told to be, not stopped by a bound.
+inline void mark_bounds(const PoseBounds &box, const PoseSteps &steps, SearchResult *r) {
+    for (int k = 0; k < pose_parameters; ++k)
+        r->at_bound[k] = box.lo[k] < box.hi[k] &&
+                         (r->x[k] < box.lo[k] + steps.final[k] || r->x[k] > box.hi[k] - steps.final[k]);
+}
 
 // cost(const double x[6], double *out) -> bool: false when the cost is undefined there (such
 // points never win). keep_going() -> bool is asked before every round. `start` is clamped into
@@ -45,7 +56,7 @@ SearchResult best_neighbour_search(Cost cost, KeepGoing keep_going, const double
     SearchResult r;
     double step[pose_parameters];
     for (int k = 0; k < pose_parameters; ++k) {
-        r.x[k] = std::fmin(box.hi[k], std::fmax(box.lo[k], start[k]));
+        r.x[k] = clamp_to(box, k, start[k]);
         step[k] = steps.initial[k];
     }
     r.evaluations = 1;
@@ -69,7 +80,7 @@ SearchResult best_neighbour_search(Cost cost, KeepGoing keep_going, const double
                 for (int sign = -1; sign <= 1; sign += 2) {
                     double y[pose_parameters];
                     for (int i = 0; i < pose_parameters; ++i) y[i] = r.x[i];
-                    y[k] = std::fmin(box.hi[k], std::fmax(box.lo[k], r.x[k] + sign * step[k]));
+                    y[k] = clamp_to(box, k, r.x[k] + sign * step[k]);
                     if (y[k] == r.x[k]) continue;  // on the bound already
                     if (r.evaluations >= max_evaluations) {
                         spent = true;
@@ -95,9 +106,7 @@ SearchResult best_neighbour_search(Cost cost, KeepGoing keep_going, const double
             }
         }
     }
-    // A parameter the caller fixed (lo == hi) is where it was told to be, not stopped by a bound.
-    for (int k = 0; k < pose_parameters; ++k)
-        r.at_bound[k] = box.lo[k] < box.hi[k] && (r.x[k] <= box.lo[k] || r.x[k] >= box.hi[k]);
+    mark_bounds(box, steps, &r);
     return r;
 }
 

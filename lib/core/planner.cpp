@@ -47,17 +47,25 @@ Status plan_layout(const Config &config, Layout *out) {
         layout.total += align_up(std::size_t(config.max_views) * sizeof(SlabSlot));
     }
     if ((config.features & feature_registration) != 0) {
-        // One DRR and two derivative images per view: up to 3 x 64 x 16384^2 floats, beyond a
-        // 32-bit address space.
-        const double image_bytes = 3.0 * double(config.max_views) * config.max_cols * config.max_rows * sizeof(float);
+        // One DRR, the binned radiographs and masks, and two derivative images of every level per
+        // view: just over 4 planes of floats (up to 4 x 64 x 16384^2, beyond a 32-bit address space).
+        const double image_bytes = 4.5 * double(config.max_views) * config.max_cols * config.max_rows * sizeof(float);
         if (!(image_bytes < double(SIZE_MAX / 4))) return Status::argument;
         layout.drr_images = layout.total;
         layout.total += align_up(std::size_t(config.max_views) * std::size_t(config.max_cols) *
                                  std::size_t(config.max_rows) * sizeof(float));
-        // Sobel derivatives of each radiograph for gradient correlation: twice the DRRs' room.
+        // Each radiograph binned for coarse-to-fine (its coarse levels: under a third of a plane),
+        // with the mask binned alike.
+        const std::size_t coarse = coarse_pixels(config.max_cols, config.max_rows);
+        layout.coarse_radiographs = layout.total;
+        layout.total += align_up(std::size_t(config.max_views) * coarse * sizeof(float));
+        layout.coarse_masks = layout.total;
+        layout.total += align_up(std::size_t(config.max_views) * coarse);
+        // Sobel derivatives of each radiograph, at every level, for gradient correlation.
         layout.radiograph_gradients = layout.total;
-        layout.total += 2 * align_up(std::size_t(config.max_views) * std::size_t(config.max_cols) *
-                                     std::size_t(config.max_rows) * sizeof(float));
+        layout.total += align_up(std::size_t(config.max_views) * 2 *
+                                 (std::size_t(config.max_cols) * std::size_t(config.max_rows) + coarse) *
+                                 sizeof(float));
         layout.band_sums = layout.total;
         layout.total += align_up(similarity_band_bytes(config.max_rows));
         if (config.histogram_bins != 0) {

@@ -15,7 +15,9 @@ struct Layout {
     std::size_t slab_buffers = 0;        // light field with loaded slabs: max_views buffers
     std::size_t slab_buffer_stride = 0;  // bytes from one view's buffer to the next
     std::size_t drr_images = 0;  // registration: max_views DRRs of max_cols x max_rows floats
-    std::size_t radiograph_gradients = 0;  // registration: per view 2 x max_cols x max_rows floats
+    std::size_t coarse_radiographs = 0;    // registration: per view coarse_pixels(max_cols, max_rows) floats
+    std::size_t coarse_masks = 0;          // registration: per view coarse_pixels(max_cols, max_rows) bytes
+    std::size_t radiograph_gradients = 0;  // registration: per view 2 x (max_cols x max_rows + coarse) floats
     std::size_t band_sums = 0;   // registration: the similarity measures' band sums
     std::size_t histograms = 0;  // registration with mutual information: threads x bins x bins counts
     std::size_t total = 0;       // bytes of the whole context

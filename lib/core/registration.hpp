@@ -1,8 +1,10 @@
 #pragma once
 // 2D/3D registration of one context: the pose whose DRRs of views 0 .. views-1 match the given
-// radiographs best (the mean of the views' similarities), found by the bounded best-neighbour
-// search inside the caller's bounds, within an evaluation and a wall-time budget. The DRRs live
-// in the context's registration buffers; nothing is allocated.
+// radiographs best (the mean of the views' similarities), found by a bounded search
+// (best-neighbour or Nelder-Mead) inside the caller's bounds, coarse to fine over binned images,
+// within an evaluation and a wall-time budget. The DRRs and binned radiographs live in the
+// context's registration buffers; nothing is allocated.
+#include <cstddef>
 #include <cstdint>
 
 #include "optimizer.hpp"
@@ -19,6 +21,23 @@ enum class RegisterOutcome : std::int32_t {
     degenerate = 5,         // a radiograph without contrast, or no defined similarity at the start pose
 };
 
+enum class Optimizer : std::int32_t { best_neighbour = 1, nelder_mead = 2 };
+
+// Resolution levels of coarse-to-fine registration: level l bins 2^l x 2^l pixels (level 0 the
+// full images). A level runs only while every view keeps at least min_level_pixels a side.
+inline constexpr int max_register_levels = 3;
+inline constexpr int min_level_pixels = 16;
+
+// Pixels of the binned levels 1 .. max_register_levels-1 of a cols x rows image together
+// (each level floor(cols / 2^l) x floor(rows / 2^l)), and where level l starts among them.
+inline std::size_t coarse_level_offset(int cols, int rows, int level) {
+    std::size_t offset = 0;
+    for (int l = 1; l < level && l < max_register_levels; ++l)
+        offset += std::size_t(cols >> l) * std::size_t(rows >> l);
+    return offset;
+}
+inline std::size_t coarse_pixels(int cols, int rows) { return coarse_level_offset(cols, rows, max_register_levels); }
+
 struct RegisterParams {
     Measure measure = Measure::ncc;
     Method method = Method::siddon;
@@ -27,6 +46,10 @@ struct RegisterParams {
     const std::uint8_t *const *masks = nullptr;  // nullptr, or per view nullptr / cols x rows (nonzero: use)
     PoseBounds bounds{};
     PoseSteps steps{};
+    Optimizer optimizer = Optimizer::best_neighbour;
+    int levels = 1;                         // 1 .. max_register_levels: coarse to fine from level levels-1
+    bool firmness = false;                  // keep firmness_evaluations of the budget to measure how firmly
+                                            // the pose is held (not with mutual information)
     int max_evaluations = 0;                // poses; each costs `views` DRRs
     double max_seconds = 0.0;               // 0: no time budget
     double (*clock)(void *user) = nullptr;  // the caller's clock in seconds (needed for max_seconds)
@@ -35,17 +58,23 @@ struct RegisterParams {
 
 struct RegisterResult {
     Pose pose{};
-    double similarity = 0.0;  // the mean similarity of the views at `pose`
-    int evaluations = 0;      // poses evaluated
-    int drrs = 0;             // DRRs rendered
-    double seconds = 0.0;     // by the caller's clock; 0 without one
+    double similarity = 0.0;     // the mean similarity of the views at `pose`
+    int evaluations = 0;         // poses evaluated, at every level
+    int coarse_evaluations = 0;  // of which on binned images (levels >= 1)
+    int levels = 0;              // levels planned: fewer than asked when the images are too small or a binned one flat
+                                 // (0 when a radiograph has no contrast)
+    int level = 0;               // the level the search ended on: 0 unless a budget stopped it on binned images
+                                 // (similarity is measured there)
+    int drrs = 0;                // DRRs rendered
+    double seconds = 0.0;        // by the caller's clock; 0 without one
     RegisterOutcome outcome = RegisterOutcome::converged;
-    std::uint32_t at_bound = 0;  // bit k: parameter k (rx, ry, rz, tx, ty, tz) ended on a bound
-    // How firmly the radiographs hold the pose (firmness.hpp): measured with firmness_evaluations
-    // more evaluations after convergence when the budget leaves room (probed), else all 0.
+    std::uint32_t at_bound = 0;  // bit k: parameter k (rx, ry, rz, tx, ty, tz) ended within a final step of a bound
+    // How firmly the radiographs hold the pose (firmness.hpp): measured with the
+    // firmness_evaluations kept for it (probed) when asked for, unless the time budget ran out or
+    // the input was degenerate; else all 0.
     bool probed = false;
     double firmness[pose_parameters] = {0, 0, 0, 0, 0, 0};  // curvature along each parameter, per mm^2
-    double weakest_firmness = 0.0;                           // smallest over all directions
+    double weakest_firmness = 0.0;                          // smallest over all directions
     double weakest_direction[pose_parameters] = {0, 0, 0, 0, 0, 0};
     std::uint32_t weak = 0;  // bit k: parameter k takes part in a weakly constrained direction
 };

@@ -47,7 +47,7 @@ extern "C" {
 #endif
 
 #define DRR_VERSION_MAJOR 0
-#define DRR_VERSION_MINOR 2
+#define DRR_VERSION_MINOR 3
 #define DRR_VERSION_PATCH 0
 /* MAJOR * 10000 + MINOR * 100 + PATCH, as drr_version_number() returns it. */
 #define DRR_VERSION_NUMBER (DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH)
@@ -408,12 +408,31 @@ DRR_NODISCARD drr_status drr_detach_slab(drr_context *ctx, int32_t view);
  * Registration
  *
  * drr_register() finds the pose whose DRRs of views 0 .. views-1 match the given radiographs
- * best: the mean of the views' similarities, maximised by a bounded best-neighbour search (one
- * step up and down along each parameter per round, the best improvement taken, all steps halved
- * when none improves) inside the search space. Every evaluation (one pose, `views` DRRs) counts
- * against max_evaluations, so a call never costs more than its budget. Deterministic: the same
- * inputs give the same pose for any thread count.
+ * best: the mean of the views' similarities, maximised inside the search space by a bounded
+ * search, coarse to fine. Every evaluation (one pose, `views` DRRs) counts against
+ * max_evaluations, so a call never costs more than its budget. Deterministic: the same inputs
+ * give the same pose for any thread count.
+ *
+ * Coarse to fine: with `levels` L > 1 the search runs first on the radiographs binned 2^(L-1) x
+ * 2^(L-1) (mean of the pixels; a pixel of a mask counts when all its pixels do) against DRRs of the
+ * imager binned alike (a quarter of the rays per level), then on each finer level from the pose
+ * the coarser one found. Level l ends when the steps are below 4^l final_step; the next starts at
+ * the steps 4^(l+1) final_step (never above initial_step). A level runs only while every view
+ * keeps at least DRR_MIN_LEVEL_PIXELS pixels a side, and while the binned radiographs still have
+ * contrast.
  * ------------------------------------------------------------------------------------------- */
+#define DRR_FIRMNESS_EVALUATIONS 27 /* two per parameter and one per pair */
+#define DRR_MAX_REGISTER_LEVELS 3 /* full resolution, binned 2 x 2, binned 4 x 4 */
+#define DRR_MIN_LEVEL_PIXELS 16
+
+/* Optimisers: both bounded, derivative-free and deterministic. */
+#define DRR_OPTIMIZER_BEST_NEIGHBOUR 1 /* one step up and down along each parameter per round (12 poses),
+                                       the best improvement taken, all steps halved when none improves;
+                                       done when every step is below final_step */
+#define DRR_OPTIMIZER_NELDER_MEAD 2    /* downhill simplex over the free parameters (coefficients adapted
+                                       to the dimension, Gao and Han 2012), first simplex one
+                                       initial_step along each; done when every vertex is within
+                                       final_step of the best along every parameter */
 #define DRR_MEASURE_NCC 1                 /* normalised cross-correlation, -1..1 */
 #define DRR_MEASURE_GRADIENT_CORRELATION 2 /* mean NCC of the Sobel x and y derivatives, -1..1 */
 #define DRR_MEASURE_MUTUAL_INFORMATION 3  /* of the joint histogram (drr_config.histogram_bins), >= 0 */
@@ -437,6 +456,13 @@ typedef struct drr_register_params {
     drr_search_space search;        /* in: bounds of the pose, lo <= hi, finite */
     double initial_step[6];         /* in: first step per parameter (degrees, mm), >= final_step */
     double final_step[6];           /* in: done when every step is below this, > 0 */
+    int32_t optimizer;              /* in: DRR_OPTIMIZER_* */
+    int32_t levels;                 /* in: 1..DRR_MAX_REGISTER_LEVELS resolution levels (1: full
+                                       resolution only) */
+    int32_t firmness;               /* in: 1: keep DRR_FIRMNESS_EVALUATIONS of max_evaluations (which
+                                       must be larger) to measure how firmly the radiographs hold the
+                                       pose found (see drr_register_result.probed); not with mutual
+                                       information (DRR_ERR_UNSUPPORTED). 0: don't */
     int32_t max_evaluations;        /* in: most poses to evaluate, >= 1 */
     double max_seconds;             /* in: wall-time budget, checked between rounds; 0 = none, else
                                        clock must be given */
@@ -448,15 +474,21 @@ typedef struct drr_register_params {
 typedef struct drr_register_result {
     drr_pose pose;        /* the pose found (the start pose when degenerate) */
     double similarity;    /* mean similarity of the views at pose */
-    int32_t evaluations;  /* poses evaluated */
+    int32_t evaluations;  /* poses evaluated, at every level (firmness probes included) */
+    int32_t coarse_evaluations; /* of which on binned images (a quarter of the pixels or fewer) */
     int32_t drrs;         /* DRRs rendered */
     double seconds;       /* by the caller's clock; 0 without one */
     int32_t outcome;      /* DRR_REGISTER_* */
-    uint32_t at_bound;    /* bit k: parameter k (rx, ry, rz, tx, ty, tz) ended on a bound */
-    int32_t probed;       /* 1 when the search converged (not with mutual information, whose binned
-                             cost is not smooth at this scale) with room in the budgets for 27 more
-                             evaluations (the cost's Hessian by finite differences, probes
-                             initial_step / 16 away), which measured what follows; else 0 and they are 0 */
+    int32_t levels;       /* levels planned: fewer than asked when the images are too small or a
+                             binned radiograph has no contrast (0 when a radiograph has none) */
+    int32_t level;        /* the level the search ended on: 0 (full resolution) unless a budget
+                             stopped it on binned images; similarity is measured there */
+    uint32_t at_bound;    /* bit k: parameter k (rx, ry, rz, tx, ty, tz) ended on a bound (within
+                             its final_step of it) */
+    int32_t probed;       /* 1 when firmness was asked for and the search ended at full resolution,
+                             converged or out of evaluations, with time left: the cost's Hessian by
+                             finite differences (at most DRR_FIRMNESS_EVALUATIONS evaluations, probes
+                             initial_step / 16 away) measured what follows; else 0 and they are 0 */
     double firmness[6];   /* how firmly the radiographs hold each parameter: the cost's curvature
                              along it per mm^2 of the displacement of a typical tissue point
                              (rotations converted at the RMS radius of the non-air box about the
@@ -478,8 +510,10 @@ typedef struct drr_register_result {
  * feature (DRR_ERR_UNSUPPORTED), mutual information needs histogram_bins; the volume and views
  * set (DRR_ERR_STATE). `out` is written on DRR_OK only; a degenerate input is DRR_OK with outcome
  * DRR_REGISTER_DEGENERATE. Cost: at most max_evaluations * views DRRs and as many similarity
- * evaluations (the firmness probes included), plus one similarity per view that checks the
- * radiograph's contrast; no allocation.
+ * evaluations (the firmness probes included; an evaluation on a level binned 2^l x 2^l renders
+ * and compares 4^l times fewer pixels), plus per level and view one binning of the radiograph
+ * (a Sobel pass too for gradient correlation) and one similarity that checks its contrast; no
+ * allocation.
  */
 DRR_NODISCARD drr_status drr_register(drr_context *ctx, const float *const radiographs[],
                                       const drr_register_params *params, const drr_pose *start,
