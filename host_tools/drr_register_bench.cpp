@@ -254,16 +254,24 @@ void write_csv(const std::string &path, const std::vector<Row> &rows) {
     if (!out) throw std::runtime_error(path + ": write failed");
 }
 
+// One curve per method, measure, optimizer and view count, through its level counts in the order
+// run (1, 2, 3: coarse to fine shortens the time), each point labelled with its levels.
 void write_plot(const std::string &path, const std::vector<Row> &rows) {
     drr::report::PlotSpec plot;
     plot.title = "Registration: median mTRE against median time per registration";
     plot.x_label = "s per registration (log)";
     plot.y_label = "median mTRE, mm (log)";
-    for (const Row &r : rows)
-        plot.series.push_back({arm_name(r.arm),
-                               {{r.seconds_median, r.mtre_median, format("%.0f%% < 1 mm", 100.0 * r.success)}},
-                               false,
-                               true});
+    for (const Row &r : rows) {
+        const std::string name =
+            r.arm.method + ", " + r.arm.measure + ", " + r.arm.optimizer + (r.arm.views == 1 ? ", one view" : "");
+        auto series = std::find_if(plot.series.begin(), plot.series.end(),
+                                   [&name](const drr::report::PlotSeries &s) { return s.name == name; });
+        if (series == plot.series.end()) {
+            plot.series.push_back({name, {}, true, false});
+            series = plot.series.end() - 1;
+        }
+        series->points.push_back({r.seconds_median, r.mtre_median, format("L%d", r.arm.levels)});
+    }
     plot.y_marks.push_back({0.5, "0.5 mm target"});
     plot.x_marks.push_back({0.5, "0.5 s target"});
     drr::report::write_svg_plot(path, plot);

@@ -723,7 +723,7 @@ TEST_CASE("drr-register-bench reports every method and measure it ran, in Markdo
     CHECK(mentions(bench, "| lightfield | ncc | nelder-mead | 2 | 2 | 2 |"));
     CHECK(mentions(bench, "| lightfield | mi | best-neighbour | 2 | 2 | 2 |"));
     CHECK(mentions(bench, "| lightfield | mi | nelder-mead | 2 | 2 | 2 |"));
-    CHECK(mentions(bench, "| lightfield | ncc | nelder-mead | 3 | 1 | 1 |"));  // one view, the defaults
+    CHECK(mentions(bench, "| lightfield | ncc | best-neighbour | 3 | 1 | 1 |"));  // one view, the defaults
     CHECK(mentions(bench, "| siddon | ncc | nelder-mead | 1 | 2 | 1 |"));
     const std::string csv = file_bytes(lf.dir / "r.csv");
     CHECK(std::count(csv.begin(), csv.end(), '\n') == 7);  // header and six rows

@@ -140,6 +140,20 @@ TEST_CASE("Search: undefined points never win, an undefined start is reported") 
     }
 }
 
+TEST_CASE("Search: a start on the bound of a box narrower than the first step still searches that parameter") {
+    for (Which which : both) {
+        CAPTURE(int(which));
+        PoseBounds narrow = box;
+        narrow.lo[0] = 0.0;
+        narrow.hi[0] = 1.5;  // below the first step of 2
+        Bowl bowl{{1.37, -2.1, 0.4, 3.7, -6.2, 8.9}};
+        const SearchResult r = search(which, std::ref(bowl), forever, origin, narrow, 4000);
+        CHECK(r.stop == SearchStop::converged);
+        CHECK(std::abs(r.x[0] - 1.37) < 4 * steps.final[0]);
+        CHECK_FALSE(r.at_bound[0]);
+    }
+}
+
 TEST_CASE("Search: fixed parameters (lo == hi) stay where they were put, and are not at a bound") {
     for (Which which : both) {
         CAPTURE(int(which));

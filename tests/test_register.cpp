@@ -149,6 +149,35 @@ TEST_CASE("Registration with masks, coarse to fine: the masked-out pixels do not
     }
 }
 
+TEST_CASE("Registration: a budget spent just as a binned level converges reports that level, unprobed") {
+    Setup s;
+    const std::vector<std::vector<float>> images = s.radiographs(truth);
+    for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD}) {
+        CAPTURE(optimizer);
+        drr_register_params p = params(DRR_MEASURE_NCC);
+        p.optimizer = optimizer;
+        p.levels = 2;
+        const drr_register_result whole = run(s, images, p);
+        REQUIRE(whole.coarse_evaluations > 0);
+        // Exactly the binned level's evaluations, and the probes' kept back.
+        p.max_evaluations = whole.coarse_evaluations + DRR_FIRMNESS_EVALUATIONS;
+        const drr_register_result cut = run(s, images, p);
+        CHECK(cut.outcome == DRR_REGISTER_EVALUATION_BUDGET);
+        CHECK(cut.level == 1);
+        CHECK(cut.evaluations == whole.coarse_evaluations);
+        CHECK(cut.coarse_evaluations == whole.coarse_evaluations);
+        CHECK(cut.probed == 0);  // the probes compare full-resolution costs; there is none here
+        // Its similarity is the binned level's: that of its pose on a binned-only run.
+        drr_register_params coarse_only = p;
+        coarse_only.firmness = 0;
+        coarse_only.max_evaluations = whole.coarse_evaluations;
+        const drr_register_result same = run(s, images, coarse_only);
+        CHECK(same.level == 1);
+        CHECK(std::memcmp(&same.pose, &cut.pose, sizeof cut.pose) == 0);
+        CHECK(same.similarity == cut.similarity);
+    }
+}
+
 TEST_CASE("Registration runs only the levels the images support") {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);

@@ -13,7 +13,7 @@ inline constexpr int register_histogram_bins = 64;
 
 // The optimiser and levels the tools use unless told otherwise (README, "Registration": chosen by
 // drr-register-bench).
-inline constexpr int32_t default_optimizer = DRR_OPTIMIZER_NELDER_MEAD;
+inline constexpr int32_t default_optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
 inline constexpr int default_register_levels = 3;
 
 // The scene's search space, steps from 2 degrees / 4 mm down to 0.05 degrees / 0.1 mm, the default

@@ -193,11 +193,7 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
     // flat valley) is the one whose weak directions matter most.
     const int search_budget = p.max_evaluations - (p.firmness ? firmness_evaluations : 0);
     int used = 0;
-    for (level = levels - 1; level >= 0; --level) {
-        if (used >= search_budget) {
-            found.stop = SearchStop::evaluation_budget;  // nothing left for this level
-            break;
-        }
+    for (level = levels - 1;; --level) {
         const double scale = double(1 << (2 * level));
         PoseSteps steps;
         for (int k = 0; k < pose_parameters; ++k) {
@@ -210,11 +206,15 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
                     : best_neighbour_search(cost, keep_going, x, p.bounds, steps, search_budget - used);
         used += found.evaluations;
         if (level > 0) result.coarse_evaluations += found.evaluations;
-        if (found.stop != SearchStop::converged) break;
+        if (found.stop != SearchStop::converged || level == 0) break;
+        if (used >= search_budget) {
+            // Nothing left for the finer levels: the pose, similarity and bounds of this level stand.
+            found.stop = SearchStop::evaluation_budget;
+            break;
+        }
         for (int k = 0; k < pose_parameters; ++k) x[k] = found.x[k];
     }
-    result.level = level < 0 ? 0 : level;
-    level = result.level;
+    result.level = level;
 
     // A start without a defined cost leaves the pose as the caller gave it.
     result.pose = found.stop == SearchStop::undefined_start ? start : pose_of(found.x);

@@ -3,8 +3,9 @@
 // over the free pose parameters (those with lo < hi), with the dimension-adapted coefficients of
 // Gao and Han (2012): reflection 1, expansion 1 + 2/n, contraction 3/4 - 1/(2n), shrink 1 - 1/n
 // (the classic 1, 2, 1/2, 1/2 stall in six dimensions). The first simplex is the start and one
-// initial step along each free parameter; every trial point is clamped into the box. It has
-// converged when every vertex lies within its final step of the best one along every parameter;
+// initial step along each free parameter (up, or down where that reaches farther into the box);
+// every trial point is clamped into the box. It has converged when every vertex lies within its
+// final step of the best one along every parameter, the second time (it restarts once);
 // it stops earlier when the evaluation budget is spent or the caller's stop check (asked before
 // every iteration) says so. The result is the best pose evaluated.
 #include <cmath>
@@ -44,17 +45,34 @@ SearchResult nelder_mead_search(Cost cost, KeepGoing keep_going, const double st
         }
         return true;
     };
-    r.stop = SearchStop::evaluation_budget;
-    for (int j = 0; j < n; ++j) {
-        const int k = free_parameter[j];
-        for (int i = 0; i < pose_parameters; ++i) vertex[j + 1][i] = vertex[0][i];
-        const double up = vertex[0][k] + steps.initial[k];
-        vertex[j + 1][k] = clamp_to(box, k, up <= box.hi[k] ? up : vertex[0][k] - steps.initial[k]);
-        if (!evaluate(vertex[j + 1], &value[j + 1])) {
-            mark_bounds(box, steps, &r);
-            return r;
+    // The simplex about vertex[0]: one initial step along each free parameter, up, or where the
+    // box stops that short, the farther of up and down (a start on a bound of a box narrower
+    // than the step still gets a vertex inside it, else the parameter would stay put). False
+    // when the budget ran out.
+    const auto build_simplex = [&] {
+        for (int j = 0; j < n; ++j) {
+            const int k = free_parameter[j];
+            for (int i = 0; i < pose_parameters; ++i) vertex[j + 1][i] = vertex[0][i];
+            const double up = vertex[0][k] + steps.initial[k];
+            if (up <= box.hi[k]) {
+                vertex[j + 1][k] = up;
+            } else {
+                const double down = clamp_to(box, k, vertex[0][k] - steps.initial[k]);
+                vertex[j + 1][k] = box.hi[k] - vertex[0][k] >= vertex[0][k] - down ? box.hi[k] : down;
+            }
+            if (!evaluate(vertex[j + 1], &value[j + 1])) return false;
         }
+        return true;
+    };
+    r.stop = SearchStop::evaluation_budget;
+    if (!build_simplex()) {
+        mark_bounds(box, steps, &r);
+        return r;
     }
+    // A simplex can collapse before it reaches the minimum (in a narrow valley, on noise): once
+    // converged it starts again, once, from its best vertex at full size, and only the second
+    // convergence counts.
+    int restarts = 1;
     // Below two dimensions the adapted coefficients degenerate (shrink 0): the classic ones there.
     const double dims = n > 2 ? double(n) : 2.0;
     const double expansion = 1.0 + 2.0 / dims, contraction = 0.75 - 0.5 / dims, shrink = 1.0 - 1.0 / dims;
@@ -71,6 +89,13 @@ SearchResult nelder_mead_search(Cost cost, KeepGoing keep_going, const double st
                 const int k = free_parameter[j];
                 if (std::fabs(vertex[i][k] - vertex[0][k]) >= steps.final[k]) small = false;
             }
+        if (small && restarts > 0) {
+            --restarts;
+            for (int k = 0; k < pose_parameters; ++k) vertex[0][k] = r.x[k];
+            value[0] = r.cost;
+            if (!build_simplex()) break;
+            continue;
+        }
         if (small) {
             r.stop = SearchStop::converged;
             break;

@@ -464,8 +464,12 @@ typedef struct drr_register_params {
                                        pose found (see drr_register_result.probed); not with mutual
                                        information (DRR_ERR_UNSUPPORTED). 0: don't */
     int32_t max_evaluations;        /* in: most poses to evaluate, >= 1 */
-    double max_seconds;             /* in: wall-time budget, checked between rounds; 0 = none, else
-                                       clock must be given */
+    double max_seconds;             /* in: wall-time budget; 0 = none, else clock must be given.
+                                       Checked before every round (best-neighbour: at most 12
+                                       evaluations follow; Nelder-Mead: at most 2 + n, n the free
+                                       parameters, after a first simplex of n + 1) and before the
+                                       firmness probes (27), so a call overruns it by at most one
+                                       of those */
     double (*clock)(void *user);    /* in: the controller's clock in seconds (the library reads no
                                        clock of its own: it makes no system calls), or NULL */
     void *clock_user;               /* in: passed to clock */
