@@ -167,6 +167,9 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
            "isocentre beyond the limit");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.mu_water_per_mm = -0.02; }, "negative mu water");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.mu_water_per_mm = nan_value; }, "NaN mu water");
+    // Found by fuzzing: a mu of water of 1e151 per mm rendered infinite line integrals.
+    refuse(DRR_ERR_RANGE, [](drr_volume &v, double *) { v.mu_water_per_mm = std::nextafter(DRR_MAX_MU_WATER_PER_MM, 2.0); },
+           "mu water beyond the limit");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.air_threshold_hu = inf_value; }, "inf threshold");
 
     std::vector<float> mu(Scene::n * Scene::n * Scene::n, 0.01f);
@@ -176,6 +179,9 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
     mu[100] = std::numeric_limits<float>::infinity();
     refuse(DRR_ERR_NOT_FINITE, [&](drr_volume &v, double *) { v.voxel_type = DRR_VOXEL_F32_MU; v.voxels = mu.data(); },
            "infinite voxel");
+    mu[100] = std::nextafter(float(DRR_MAX_MU_PER_MM), 1e9f);
+    refuse(DRR_ERR_RANGE, [&](drr_volume &v, double *) { v.voxel_type = DRR_VOXEL_F32_MU; v.voxels = mu.data(); },
+           "mu voxel beyond the limit");
     mu[100] = -0.01f;
     refuse(DRR_ERR_ARGUMENT, [&](drr_volume &v, double *) { v.voxel_type = DRR_VOXEL_F32_MU; v.voxels = mu.data(); },
            "negative mu voxel");
@@ -282,6 +288,12 @@ TEST_CASE("drr_render refuses bad calls and leaves the image untouched") {
     drr_pose far_pose = scene.pose;
     far_pose.ty_mm = 2.0 * DRR_MAX_COORDINATE_MM;
     refuse(DRR_ERR_ARGUMENT, 0, DRR_METHOD_SIDDON, &far_pose, 200, "translation beyond the limit");
+    drr_pose spun = scene.pose;
+    spun.rz_deg = std::nextafter(DRR_MAX_ROTATION_DEG, 1e9);  // found by fuzzing: -2.7e214 degrees rendered
+    refuse(DRR_ERR_ARGUMENT, 0, DRR_METHOD_SIDDON, &spun, 200, "rotation beyond the limit");
+    spun.rz_deg = -DRR_MAX_ROTATION_DEG;
+    CHECK(drr_render(scene.mem.ctx, 0, DRR_METHOD_SIDDON, &spun, image.data(), 200) == DRR_OK);
+    std::fill(image.begin(), image.end(), sentinel);
     refuse(DRR_ERR_ARGUMENT, 0, DRR_METHOD_SIDDON, nullptr, 200, "NULL pose");
     refuse(DRR_ERR_ARGUMENT, 0, 0, &scene.pose, 200, "unknown method");
     refuse(DRR_ERR_ARGUMENT, 0, 99, &scene.pose, 200, "unknown method");

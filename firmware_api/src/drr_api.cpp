@@ -51,6 +51,8 @@ static_assert(DRR_VOXEL_I16_HU == int(drr::VoxelType::i16_hu) && DRR_VOXEL_F32_M
 static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS == drr::max_threads &&
                   DRR_MAX_VIEWS == drr::max_views && DRR_MAX_DETECTOR_PIXELS == drr::max_detector_pixels &&
                   DRR_MAX_COORDINATE_MM == drr::max_coordinate_mm && DRR_MIN_SPACING_MM == drr::min_spacing_mm &&
+                  DRR_MAX_MU_PER_MM == drr::max_mu_per_mm && DRR_MAX_MU_WATER_PER_MM == drr::max_mu_water_per_mm &&
+                  DRR_MAX_ROTATION_DEG == drr::max_rotation_deg &&
                   DRR_MAX_TRILINEAR_SAMPLES == drr::max_trilinear_samples,
               "limits must agree");
 
@@ -188,7 +190,7 @@ const char *drr_status_string(drr_status status) {
     case DRR_ERR_MEMORY: return "DRR_ERR_MEMORY: buffer too small";
     case DRR_ERR_ALIGNMENT: return "DRR_ERR_ALIGNMENT: context memory not 64-byte aligned";
     case DRR_ERR_STATE: return "DRR_ERR_STATE: call out of order (no context, volume or view yet)";
-    case DRR_ERR_RANGE: return "DRR_ERR_RANGE: pose outside the covered range";
+    case DRR_ERR_RANGE: return "DRR_ERR_RANGE: pose outside the covered range, or a value beyond what is representable";
     case DRR_ERR_FORMAT: return "DRR_ERR_FORMAT: data is not in a valid format";
     case DRR_ERR_MISMATCH: return "DRR_ERR_MISMATCH: data made for another CT or geometry";
     case DRR_ERR_UNSUPPORTED: return "DRR_ERR_UNSUPPORTED: feature compiled out or not configured";

@@ -35,6 +35,8 @@ Mat3 rotation_from_pose(const Pose &pose) {
 Status check_pose(const Pose &pose) {
     const double values[6] = {pose.rx_deg, pose.ry_deg, pose.rz_deg, pose.tx_mm, pose.ty_mm, pose.tz_mm};
     if (!all_finite(values, 6)) return Status::not_finite;
+    for (int k = 0; k < 3; ++k)
+        if (std::abs(values[k]) > max_rotation_deg) return Status::argument;
     return within_limits(values + 3, 3) ? Status::ok : Status::argument;
 }
 

@@ -11,6 +11,9 @@ inline constexpr int max_views = 64;
 inline constexpr int max_detector_pixels = 16384;
 inline constexpr std::size_t context_alignment = 64;
 inline constexpr double max_coordinate_mm = 1.0e6;
+inline constexpr double max_mu_per_mm = 100.0;      // drr.h: DRR_MAX_MU_PER_MM
+inline constexpr double max_mu_water_per_mm = 1.0;  // drr.h: DRR_MAX_MU_WATER_PER_MM
+inline constexpr double max_rotation_deg = 360.0;   // drr.h: DRR_MAX_ROTATION_DEG
 inline constexpr double min_spacing_mm = 1.0e-3;
 inline constexpr double max_trilinear_samples = 4194304.0;
 

@@ -52,12 +52,15 @@ Status scan_mu(const VoxelGrid &grid, double keep_above_mu, IndexBox *out) {
     const std::ptrdiff_t count = grid.stride[2] * grid.dims[2];
     bool finite = true;
     bool non_negative = true;
+    bool bounded = true;
     for (std::ptrdiff_t n = 0; n < count; ++n) {
         finite = finite && std::isfinite(voxels[n]);
         non_negative = non_negative && !(voxels[n] < 0.0f);
+        bounded = bounded && !(double(voxels[n]) > max_mu_per_mm);
     }
     if (!finite) return Status::not_finite;
     if (!non_negative) return Status::argument;
+    if (!bounded) return Status::range;  // not an attenuation: a line integral could overflow a float
     const auto is_tissue = [keep_above_mu](float mu) { return double(mu) > keep_above_mu; };
     IndexBox box = empty_box_to_grow(grid);
     for (int k = 0; k < grid.dims[2]; ++k)
@@ -89,6 +92,7 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out) {
     }
     if (!std::isfinite(desc.mu_water_per_mm) || !std::isfinite(desc.air_threshold_hu)) return Status::not_finite;
     if (desc.mu_water_per_mm < 0.0) return Status::argument;
+    if (desc.mu_water_per_mm > max_mu_water_per_mm) return Status::range;
     // Voxel offsets must fit a ptrdiff_t, and so must their count in bytes.
     const double voxel_count = double(desc.dims[0]) * double(desc.dims[1]) * double(desc.dims[2]);
     if (voxel_count * 4.0 > 9.0e15) return Status::argument;

@@ -68,6 +68,14 @@ extern "C" {
  * arithmetic is shown to be exact (lib/core/siddon.cpp). */
 #define DRR_MAX_COORDINATE_MM 1.0e6
 #define DRR_MIN_SPACING_MM 1.0e-3
+/* Largest attenuation a voxel may have, per mm (lead at 100 keV has about 6): a float32 mu above
+ * it, or a mu of water above DRR_MAX_MU_WATER_PER_MM (HU up to 32767 then stays below it), is
+ * DRR_ERR_RANGE. So every line integral, at most this times the longest ray, is a finite float. */
+#define DRR_MAX_MU_PER_MM 100.0
+#define DRR_MAX_MU_WATER_PER_MM 1.0
+/* Pose rotations lie within +-DRR_MAX_ROTATION_DEG (DRR_ERR_ARGUMENT beyond): a larger angle is
+ * a unit mistake, not a pose, and its sine has lost its precision. */
+#define DRR_MAX_ROTATION_DEG 360.0
 /* A trilinear ray takes at most this many samples: drr_set_volume() refuses a volume whose
  * diagonal holds more trilinear steps (DRR_ERR_ARGUMENT), so that every render's cost is bounded. */
 #define DRR_MAX_TRILINEAR_SAMPLES 4194304
@@ -86,7 +94,8 @@ typedef int32_t drr_status;
 #define DRR_ERR_MEMORY (-2)      /* a buffer is smaller than the call needs */
 #define DRR_ERR_ALIGNMENT (-3)   /* context memory not DRR_CONTEXT_ALIGNMENT-byte aligned */
 #define DRR_ERR_STATE (-4)       /* call out of order: no context, no volume, or the view was never set */
-#define DRR_ERR_RANGE (-5)       /* pose outside what a slab or the search space covers */
+#define DRR_ERR_RANGE (-5)       /* pose outside what a slab or the search space covers; a value
+                                    beyond what the library can represent (attenuation) */
 #define DRR_ERR_FORMAT (-6)      /* a slab or blob that is not valid */
 #define DRR_ERR_MISMATCH (-7)    /* valid, but made for another CT or geometry */
 #define DRR_ERR_UNSUPPORTED (-8) /* feature compiled out, or not in the configuration's features */
@@ -149,7 +158,7 @@ typedef struct drr_volume {
     const void *voxels;        /* in: dims[0]*dims[1]*dims[2] voxels of voxel_type, i fastest,
                                   aligned for the type; borrowed, see above */
     double mu_water_per_mm;    /* in: mu of water for the HU conversion and the air threshold;
-                                  0 = 0.02 per mm; else finite and > 0 */
+                                  0 = 0.02 per mm; else finite, > 0 and <= DRR_MAX_MU_WATER_PER_MM */
     double air_threshold_hu;   /* in: voxels whose mu is at or below the mu of this HU value are
                                   air: rays are clipped to the tight box of the others, found once.
                                   0 = -900 HU; -1000 (or less) leaves out only voxels of exactly
@@ -169,7 +178,8 @@ typedef struct drr_view {
 } drr_view;
 
 /* Rigid pose of the CT in the room: rotations in degrees about the fixed room axes (x first,
- * then y, then z), translation in mm, applied after the isocentre is moved to the origin. */
+ * then y, then z), each within +-DRR_MAX_ROTATION_DEG, translation in mm, applied after the
+ * isocentre is moved to the origin. */
 typedef struct drr_pose {
     double rx_deg, ry_deg, rz_deg;
     double tx_mm, ty_mm, tz_mm;
@@ -205,7 +215,8 @@ size_t drr_context_size(const drr_config *cfg);
 DRR_NODISCARD drr_status drr_context_init(void *memory, size_t bytes, const drr_config *cfg, drr_context **out);
 
 /*
- * Sets the CT: checks it (every voxel finite, mu >= 0; voxels aligned for their type, else
+ * Sets the CT: checks it (every voxel finite, mu >= 0, mu <= DRR_MAX_MU_PER_MM else DRR_ERR_RANGE;
+ * voxels aligned for their type, else
  * DRR_ERR_ALIGNMENT; with trilinear configured, at most DRR_MAX_TRILINEAR_SAMPLES steps along the
  * volume's diagonal) and finds, once, the tight box of non-air voxels. The voxels stay borrowed
  * (see drr_volume). Replaces any earlier volume.
