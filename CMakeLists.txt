@@ -24,6 +24,14 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# Sanitizer builds (toolchain/sanitize.sh): everything with these -fsanitize= checks, any report
+# fatal. test_alloc, which counts heap calls through a malloc of its own, is left out of them.
+set(DRR_SANITIZE "" CACHE STRING "-fsanitize= checks for the whole build, e.g. address,undefined (empty: none)")
+if(DRR_SANITIZE)
+  add_compile_options(-fsanitize=${DRR_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${DRR_SANITIZE})
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 

@@ -16,7 +16,9 @@ drr_add_test(test_core SOURCES test_binning.cpp test_lightfield.cpp test_optimiz
   test_trilinear.cpp
   LIBS drr_core)
 drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_register.cpp test_slab_format.cpp test_slab_render.cpp LIBS drr::drr)
-drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
+if(NOT DRR_SANITIZE)
+  drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
+endif()
 
 # A controller's view of drr.h, compiled as C99 (CMAKE_C_STANDARD 99, no extensions).
 add_executable(test_c_client test_c_client.c)
@@ -37,3 +39,6 @@ if(DRR_BUILD_HOST_TOOLS)
     DRR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(test_cli drr-phantom drr-render drr-bench drr-slab drr-sweep drr-register drr-register-bench)
 endif()
+
+# Fuzz targets and the replay of their corpora (tests/fuzz).
+add_subdirectory(fuzz)

@@ -432,6 +432,44 @@ TEST_CASE("Registration says which parameters the views hold weakly: with one vi
     CHECK(quick.evaluations == both.evaluations - DRR_FIRMNESS_EVALUATIONS);
 }
 
+TEST_CASE("Registration under bad conditions: saturation, another CT, a start on a bound; always within budget") {
+    Setup s;
+    const std::vector<std::vector<float>> clean = s.radiographs(truth);
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION})
+        for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD}) {
+            CAPTURE(measure);
+            CAPTURE(optimizer);
+            drr_register_params p = params(measure, 400);
+            p.optimizer = optimizer;
+            p.levels = 2;
+            // A detector saturated over its brightest third: clipped line integrals.
+            std::vector<std::vector<float>> saturated = clean;
+            for (auto &image : saturated) {
+                std::vector<float> sorted = image;
+                std::sort(sorted.begin(), sorted.end());
+                const float clip = sorted[sorted.size() / 3];
+                for (float &x : image) x = std::max(x, clip);
+            }
+            const drr_register_result a = run(s, saturated, p);
+            CHECK(a.evaluations <= 400);
+            CHECK((a.outcome == DRR_REGISTER_CONVERGED || a.outcome == DRR_REGISTER_EVALUATION_BUDGET));
+            // Radiographs of another CT (the phantom mirrored): a pose and a status, within the budget.
+            std::vector<std::vector<float>> other = clean;
+            for (auto &image : other) std::reverse(image.begin(), image.end());
+            const drr_register_result b = run(s, other, p);
+            CHECK(b.evaluations <= 400);
+            CHECK(b.outcome != DRR_REGISTER_DEGENERATE);
+            CHECK(b.similarity < a.similarity);
+            // A start on a corner of the search space.
+            drr_pose corner;
+            double *c = &corner.rx_deg;
+            for (int k = 0; k < 6; ++k) c[k] = p.search.hi[k];
+            const drr_register_result d = run(s, clean, p, corner);
+            CHECK(d.evaluations <= 400);
+            CHECK(d.outcome != DRR_REGISTER_DEGENERATE);
+        }
+}
+
 TEST_CASE("Registration refuses radiographs with NaN or infinite pixels, masked out or not") {
     Setup s;
     const std::vector<std::vector<float>> clean = s.radiographs(truth);

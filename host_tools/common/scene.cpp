@@ -233,18 +233,25 @@ Scene default_scene() {
     return scene;
 }
 
-Scene load_scene(const std::string &path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open the scene file");
+Scene parse_scene(const std::string &text, const std::string &path) {
     json j;
     try {
-        j = json::parse(in);
+        j = json::parse(text);
     } catch (const json::exception &e) {
         throw std::runtime_error(path + ": not valid JSON: " + e.what());
     }
     Scene scene = scene_from_json(j, path);
     scene.directory = std::filesystem::path(path).parent_path().string();
     return scene;
+}
+
+Scene load_scene(const std::string &path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path + ": cannot open the scene file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in && !in.eof()) throw std::runtime_error(path + ": cannot read the scene file");
+    return parse_scene(text.str(), path);
 }
 
 std::string scene_json(const Scene &scene) {

@@ -46,6 +46,9 @@ Scene default_scene();
 // (unknown keys included: a typo must not silently fall back to a default).
 Scene load_scene(const std::string &path);
 
+// The same from the file's text; `path` names it in messages and gives the scene's directory.
+Scene parse_scene(const std::string &text, const std::string &path);
+
 // The scene in JSON, as load_scene() reads it.
 std::string scene_json(const Scene &scene);
 

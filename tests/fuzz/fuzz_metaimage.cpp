@@ -1,0 +1,36 @@
+// Fuzz target: the MetaImage reader on any bytes. The input is written to a file of its own
+// (the reader takes a path: LOCAL data, zlib streams and the size checks all run as for a real
+// file); it must give a volume or a FileError, nothing else: no crash, no other exception, no
+// allocation beyond what the file's own bytes can fill.
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include "fuzz_support.hpp"
+#include "io/metaimage.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
+    static const std::string path = "/tmp/drr-fuzz-metaimage-" + std::to_string(getpid()) + ".mha";
+    {
+        std::ofstream out(path, std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char *>(data), std::streamsize(size));
+        drr::fuzz::expect(bool(out), "cannot write the input file");
+    }
+    try {
+        const drr::io::Volume v = drr::io::read_metaimage(path);
+        // What it accepted is consistent: the voxels the dims say, finite positive spacing.
+        std::size_t count = 1;
+        for (int a = 0; a < 3; ++a) {
+            drr::fuzz::expect(v.dims[a] > 0, "accepted a non-positive dimension");
+            drr::fuzz::expect(v.spacing_mm[a] > 0 && v.spacing_mm[a] < 1e308, "accepted a bad spacing");
+            count *= std::size_t(v.dims[a]);
+        }
+        drr::fuzz::expect(count == (v.kind == drr::io::VoxelKind::i16 ? v.i16.size() : v.f32.size()),
+                          "voxel count differs from the dims");
+    } catch (const drr::io::FileError &) {
+        // refused, with a message: what a bad file must get
+    }
+    return 0;
+}

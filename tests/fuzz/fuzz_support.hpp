@@ -1,0 +1,78 @@
+#pragma once
+// What the fuzz targets share: a check that aborts (libFuzzer and the replay driver report it as
+// a crash), a reader of fixed-size values from the input, and a context in aligned memory.
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+#include "drr/drr.h"
+
+namespace drr::fuzz {
+
+// A broken promise of the library: print it and abort.
+inline void expect(bool ok, const char *what) {
+    if (ok) return;
+    std::fprintf(stderr, "fuzz: %s\n", what);
+    std::abort();
+}
+
+// Takes values from the input front to back; past its end every value is zero bytes.
+class Input {
+public:
+    Input(const uint8_t *data, std::size_t size) : data_(data), size_(size) {}
+    template <typename T>
+    T take() {
+        T value;
+        std::memset(&value, 0, sizeof value);
+        const std::size_t n = at_ < size_ ? (size_ - at_ < sizeof value ? size_ - at_ : sizeof value) : 0;
+        if (n > 0) std::memcpy(&value, data_ + at_, n);
+        at_ += n;
+        return value;
+    }
+    const uint8_t *rest() const { return data_ + (at_ < size_ ? at_ : size_); }
+    std::size_t rest_size() const { return at_ < size_ ? size_ - at_ : 0; }
+
+private:
+    const uint8_t *data_;
+    std::size_t size_;
+    std::size_t at_ = 0;
+};
+
+// Context memory of DRR_CONTEXT_ALIGNMENT, kept for the process (fuzz targets reuse it).
+struct ContextMemory {
+    std::vector<unsigned char> storage;
+    unsigned char *bytes = nullptr;
+    std::size_t size = 0;
+    drr_context *ctx = nullptr;
+
+    // False when the configuration is refused.
+    bool init(const drr_config &cfg) {
+        size = drr_context_size(&cfg);
+        if (size == 0) return false;
+        storage.assign(size + DRR_CONTEXT_ALIGNMENT, 0);
+        const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(storage.data());
+        bytes = storage.data() + (DRR_CONTEXT_ALIGNMENT - p % DRR_CONTEXT_ALIGNMENT) % DRR_CONTEXT_ALIGNMENT;
+        return drr_context_init(bytes, size, &cfg, &ctx) == DRR_OK;
+    }
+    std::vector<unsigned char> snapshot() const { return std::vector<unsigned char>(bytes, bytes + size); }
+    bool same_as(const std::vector<unsigned char> &before) const {
+        return before.size() == size && std::memcmp(before.data(), bytes, size) == 0;
+    }
+};
+
+inline drr_config config_of(int threads, int max_views, int cols, int rows, uint32_t features) {
+    drr_config cfg;
+    std::memset(&cfg, 0, sizeof cfg);
+    cfg.struct_size = sizeof cfg;
+    cfg.threads = threads;
+    cfg.max_views = max_views;
+    cfg.max_cols = cols;
+    cfg.max_rows = rows;
+    cfg.features = features;
+    return cfg;
+}
+
+}  // namespace drr::fuzz

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan) and fuzzes each for SECONDS (default 300),
+# starting from its seed corpus tests/fuzz/corpus/<target>/. New inputs go to a work corpus
+# (build-fuzz/corpus/<target>); a crash is written into tests/fuzz/corpus/<target>/ as
+# crash-<hash>, where the replay test (ctest: fuzz_replay_<target>) runs it on every build from
+# then on. Prints each target's executions, coverage and corpus size.
+# Usage: toolchain/fuzz.sh [SECONDS] [TARGET...]   (targets: render slab metaimage scene)
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+seconds=${1:-300}
+shift || true
+targets=("$@")
+if ((${#targets[@]} == 0)); then targets=(render slab metaimage scene); fi
+build=$root/build-fuzz
+"$root/toolchain/setup.sh"
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRR_BUILD_FUZZERS=ON \
+  -DDRR_SANITIZE=address,undefined "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link" >/dev/null
+cmake --build "$build" --parallel "$(nproc)" --target "${targets[@]/#/fuzz_}"
+for t in "${targets[@]}"; do
+  work=$build/corpus/$t
+  mkdir -p "$work"
+  echo "== fuzz_$t for $seconds s"
+  ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$root/toolchain/lsan.supp "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$root/tests/fuzz/corpus/$t/" "$work" "$root/tests/fuzz/corpus/$t" \
+    2>"$build/fuzz_$t.log" || { echo "fuzz_$t: found a crash (see $build/fuzz_$t.log)"; tail -40 "$build/fuzz_$t.log"; }
+  grep -E "^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)|cov: " "$build/fuzz_$t.log" | tail -5
+done
