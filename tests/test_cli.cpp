@@ -524,6 +524,9 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
         {"misspelt.json", edited(R"("focal_mm": 20)", R"("focal": 20)"), "'focal'"},
         {"type.json", edited(R"("value_type": "u16")", R"("value_type": "u8")"), "value_type"},
         {"view.json", edited(R"(, "rows": 48)", ""), "'rows'"},
+        // Found by fuzzing: a huge integer wrapped to an int and passed as the detector size.
+        {"huge.json", edited(R"("rows": 48)", R"("rows": 2222222222222222512)"), ".rows"},
+        {"step.json", edited(R"("threads": 1)", R"("threads": 1, "trilinear_step_mm": -1)"), "trilinear_step_mm"},
     };
     for (const Bad &bad : bad_scenes) {
         CAPTURE(bad.name);

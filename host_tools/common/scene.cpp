@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -10,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/parse.hpp"
 #include "common/session.hpp"
 
 namespace drr::tools {
@@ -38,10 +40,17 @@ double number(const json &value, const std::string &where) {
     return x;
 }
 
-int integer(const json &value, const std::string &where) {
+// An integer in lo..hi (found by fuzzing: "cols": 2222222222222222512 wrapped to an int).
+int integer(const json &value, const std::string &where, int lo, int hi) {
     if (!value.is_number_integer()) fail(where, "must be an integer");
-    return value.get<int>();
+    // An unsigned value beyond the int64 range is out of range anyway.
+    const bool big = value.is_number_unsigned() && value.get<std::uint64_t>() > std::uint64_t(INT64_MAX);
+    const std::int64_t x = big ? INT64_MAX : value.get<std::int64_t>();
+    if (x < lo || x > hi) fail(where, "must be " + std::to_string(lo) + ".." + std::to_string(hi));
+    return int(x);
 }
+
+int pixels(const json &value, const std::string &where) { return integer(value, where, 1, DRR_MAX_DETECTOR_PIXELS); }
 
 template <std::size_t N>
 std::array<double, N> numbers(const json &value, const std::string &where) {
@@ -65,10 +74,10 @@ drr_view read_view(const json &j, const std::string &where) {
         for (const char *key : {"sad_mm", "sid_mm", "cols", "rows", "pixel_mm"})
             if (!j.contains(key)) fail(where, std::string("a gantry view needs '") + key + "'");
         drr_view view;
-        const drr_status status = drr_view_from_gantry(
-            number(j["sad_mm"], where + ".sad_mm"), number(j["sid_mm"], where + ".sid_mm"),
-            number(j["gantry_deg"], where + ".gantry_deg"), integer(j["cols"], where + ".cols"),
-            integer(j["rows"], where + ".rows"), number(j["pixel_mm"], where + ".pixel_mm"), &view);
+        const drr_status status =
+            drr_view_from_gantry(number(j["sad_mm"], where + ".sad_mm"), number(j["sid_mm"], where + ".sid_mm"),
+                                 number(j["gantry_deg"], where + ".gantry_deg"), pixels(j["cols"], where + ".cols"),
+                                 pixels(j["rows"], where + ".rows"), number(j["pixel_mm"], where + ".pixel_mm"), &view);
         if (status != DRR_OK) fail(where, drr_status_string(status));
         return view;
     }
@@ -83,8 +92,8 @@ drr_view read_view(const json &j, const std::string &where) {
     const std::array<double, 2> pitch = numbers<2>(j["pixel_mm"], where + ".pixel_mm");
     view.pixel_mm[0] = pitch[0];
     view.pixel_mm[1] = pitch[1];
-    view.cols = integer(j["cols"], where + ".cols");
-    view.rows = integer(j["rows"], where + ".rows");
+    view.cols = pixels(j["cols"], where + ".cols");
+    view.rows = pixels(j["rows"], where + ".rows");
     return view;
 }
 
@@ -203,12 +212,15 @@ Scene scene_from_json(const json &j, const std::string &where) {
         }
     }
     if (j.contains("threads")) {
-        scene.threads = integer(j["threads"], where + ".threads");
-        if (scene.threads < 1 || scene.threads > DRR_MAX_THREADS)
-            fail(where + ".threads", "must be 1.." + std::to_string(DRR_MAX_THREADS));
+        scene.threads = integer(j["threads"], where + ".threads", 1, DRR_MAX_THREADS);
     }
-    if (j.contains("trilinear_step_mm"))
+    if (j.contains("trilinear_step_mm")) {
         scene.trilinear_step_mm = number(j["trilinear_step_mm"], where + ".trilinear_step_mm");
+        if (scene.trilinear_step_mm != 0.0 &&
+            !(scene.trilinear_step_mm >= DRR_MIN_SPACING_MM && scene.trilinear_step_mm <= DRR_MAX_COORDINATE_MM))
+            fail(where + ".trilinear_step_mm", "must be 0 (the smallest voxel spacing) or " +
+                                                   format("%g..%g mm", DRR_MIN_SPACING_MM, DRR_MAX_COORDINATE_MM));
+    }
     if (j.contains("slab")) scene.slab = read_slab(j["slab"], where + ".slab");
     return scene;
 }
