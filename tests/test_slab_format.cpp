@@ -312,11 +312,15 @@ TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and s
     drr_slab_info info = slab.info;
     info.value_type = DRR_SLAB_U16;
     info.payload_bytes = slab.info.payload_bytes / 2;
-    for (double scale : {1e-300, 1e300, 0.0, -1.0}) {
+    // The kernels multiply by a float; 65535 units must stay a line integral (found by fuzzing: a
+    // scale of 3.2e38, a normal float, rendered infinities).
+    for (double scale : {1e-300, 1e300, 0.0, -1.0, 3.18e38, std::nextafter(DRR_MAX_LINE_INTEGRAL / 65535.0, 1e9)}) {
         CAPTURE(scale);
-        info.scale = scale;  // the kernels multiply by a float
+        info.scale = scale;
         CHECK(written(info) == DRR_ERR_FORMAT);
     }
+    info.scale = DRR_MAX_LINE_INTEGRAL / 65535.0 * (1.0 - 1e-12);
+    CHECK(written(info) == DRR_OK);
     info.scale = 1e-4;
     CHECK(written(info) == DRR_OK);
 
@@ -338,7 +342,8 @@ TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and s
     // Samples must be finite and >= 0: a NaN, an infinity or a negative value in an F32 payload
     // with a valid checksum is refused.
     std::vector<float> samples(slab.samples(), slab.samples() + slab_samples(slab.info));
-    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -0.5f}) {
+    for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -0.5f,
+                      std::nextafter(float(DRR_MAX_LINE_INTEGRAL), 1e30f), 3.0e38f}) {
         CAPTURE(bad);
         std::vector<float> sick = samples;
         sick[sick.size() / 3] = bad;
@@ -363,4 +368,8 @@ TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and s
     uint16_t out = 0x1234;
     CHECK(drr_slab_encode_values(&too_big, 1, DRR_SLAB_F16, 1.0, &out) == DRR_ERR_RANGE);
     CHECK(out == 0x1234);
+    const float beyond = std::nextafter(float(DRR_MAX_LINE_INTEGRAL), 1e30f);
+    float f32_out = 1.0f;
+    CHECK(drr_slab_encode_values(&beyond, 1, DRR_SLAB_F32, 1.0, &f32_out) == DRR_ERR_RANGE);
+    CHECK(f32_out == 1.0f);
 }

@@ -52,7 +52,7 @@ static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS
                   DRR_MAX_VIEWS == drr::max_views && DRR_MAX_DETECTOR_PIXELS == drr::max_detector_pixels &&
                   DRR_MAX_COORDINATE_MM == drr::max_coordinate_mm && DRR_MIN_SPACING_MM == drr::min_spacing_mm &&
                   DRR_MAX_MU_PER_MM == drr::max_mu_per_mm && DRR_MAX_MU_WATER_PER_MM == drr::max_mu_water_per_mm &&
-                  DRR_MAX_ROTATION_DEG == drr::max_rotation_deg &&
+                  DRR_MAX_ROTATION_DEG == drr::max_rotation_deg && DRR_MAX_LINE_INTEGRAL == drr::max_line_integral &&
                   DRR_MAX_TRILINEAR_SAMPLES == drr::max_trilinear_samples,
               "limits must agree");
 

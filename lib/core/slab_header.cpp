@@ -144,8 +144,9 @@ Status check_slab_header(const SlabHeader &h) {
     if (h.version != slab_format_version) return Status::version;
     if (h.type != SlabValueType::f32 && h.type != SlabValueType::f16 && h.type != SlabValueType::u16)
         return Status::format;
-    // The kernels multiply by the scale as a float: it must be a normal float.
-    if (!std::isfinite(h.scale) || !(h.scale >= double(FLT_MIN)) || !(h.scale <= double(FLT_MAX)))
+    // The kernels multiply by the scale as a float: it must be a normal float, and the largest
+    // sample it gives a line integral (found by fuzzing: a scale of 3e38 rendered infinities).
+    if (!std::isfinite(h.scale) || !(h.scale >= double(FLT_MIN)) || !(h.scale * 65535.0 <= max_line_integral))
         return Status::format;
     if (h.type != SlabValueType::u16 && h.scale != 1.0) return Status::format;
     if (!finite_all(h.search.lo, 6) || !finite_all(h.search.hi, 6)) return Status::format;

@@ -1,6 +1,9 @@
 #include "slab_values.hpp"
 
 #include <cmath>
+#include <cstring>
+
+#include "types.hpp"
 
 namespace drr {
 namespace {
@@ -18,8 +21,12 @@ bool slab_values_valid(SlabValueType type, const unsigned char *bytes, std::size
         for (std::size_t i = 0; i < count; ++i) {
             const std::uint32_t bits = std::uint32_t(bytes[4 * i]) | std::uint32_t(bytes[4 * i + 1]) << 8 |
                                        std::uint32_t(bytes[4 * i + 2]) << 16 | std::uint32_t(bytes[4 * i + 3]) << 24;
-            // Not an infinity or NaN (exponent all ones), not below zero (sign set on a non-zero).
-            if ((bits & 0x7f800000u) == 0x7f800000u || (bits > 0x80000000u)) return false;
+            // Not an infinity or NaN, not below zero (sign set on a non-zero), not above the largest
+            // line integral (positive floats order as their bits).
+            if (bits > 0x80000000u) return false;
+            float value;
+            std::memcpy(&value, &bits, sizeof value);
+            if (!(double(value) <= max_line_integral)) return false;
         }
         return true;
     case SlabValueType::f16:
@@ -40,6 +47,7 @@ Status encode_slab_values(const float *values, std::size_t count, SlabValueType 
     for (std::size_t i = 0; i < count; ++i) {
         if (!std::isfinite(values[i])) return Status::not_finite;
         if (values[i] < 0.0f) return Status::argument;
+        if (double(values[i]) > max_line_integral) return Status::range;
         if (type == SlabValueType::u16 && std::nearbyint(double(values[i]) / scale) > 65535.0) return Status::range;
         if (type == SlabValueType::f16 && (float_to_half(values[i]) & 0x7c00u) == 0x7c00u) return Status::range;
     }

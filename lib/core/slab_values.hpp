@@ -60,8 +60,8 @@ inline std::uint16_t float_to_half(float f) {
     return std::uint16_t(sign | (rounded >> 13));
 }
 
-// Whether `count` samples of `type` at `bytes` (little-endian) are all finite and >= 0 (a u16 unit
-// always is). One pass.
+// Whether `count` samples of `type` at `bytes` (little-endian) are all finite, >= 0 and at most
+// max_line_integral (a u16 unit always is: the header's scale is bounded). One pass.
 bool slab_values_valid(SlabValueType type, const unsigned char *bytes, std::size_t count);
 
 // Encodes line integrals as samples of `type` (little-endian bytes at `out`); see drr.h,

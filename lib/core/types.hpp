@@ -14,6 +14,7 @@ inline constexpr double max_coordinate_mm = 1.0e6;
 inline constexpr double max_mu_per_mm = 100.0;      // drr.h: DRR_MAX_MU_PER_MM
 inline constexpr double max_mu_water_per_mm = 1.0;  // drr.h: DRR_MAX_MU_WATER_PER_MM
 inline constexpr double max_rotation_deg = 360.0;   // drr.h: DRR_MAX_ROTATION_DEG
+inline constexpr double max_line_integral = 1.0e9;  // drr.h: DRR_MAX_LINE_INTEGRAL
 inline constexpr double min_spacing_mm = 1.0e-3;
 inline constexpr double max_trilinear_samples = 4194304.0;
 

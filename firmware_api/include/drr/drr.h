@@ -73,6 +73,10 @@ extern "C" {
  * DRR_ERR_RANGE. So every line integral, at most this times the longest ray, is a finite float. */
 #define DRR_MAX_MU_PER_MM 100.0
 #define DRR_MAX_MU_WATER_PER_MM 1.0
+/* Largest line integral a slab sample may hold (DRR_MAX_MU_PER_MM over the longest ray in the
+ * coordinate range is below it): a larger float32 sample, or a U16 scale for which 65535 units
+ * exceed it, is DRR_ERR_FORMAT at attach, DRR_ERR_RANGE in drr_slab_encode_values(). */
+#define DRR_MAX_LINE_INTEGRAL 1.0e9
 /* Pose rotations lie within +-DRR_MAX_ROTATION_DEG (DRR_ERR_ARGUMENT beyond): a larger angle is
  * a unit mistake, not a pose, and its sine has lost its precision. */
 #define DRR_MAX_ROTATION_DEG 360.0
@@ -361,8 +365,8 @@ DRR_NODISCARD drr_status drr_slab_render_slice(drr_context *ctx, const drr_slab_
  * Encodes `count` line integrals as slab samples of `value_type`, little-endian, to `out`
  * (count * 4 bytes for F32, count * 2 otherwise): F32 as they are, F16 rounded to nearest even
  * (a value that rounds beyond 65504 is DRR_ERR_RANGE), U16 as round(value / scale) (scale > 0
- * and finite; a value that rounds above 65535 units is DRR_ERR_RANGE). Values must be finite and
- * >= 0 (DRR_ERR_NOT_FINITE, DRR_ERR_ARGUMENT).
+ * and finite; a value that rounds above 65535 units is DRR_ERR_RANGE). Values must be finite,
+ * >= 0 and at most DRR_MAX_LINE_INTEGRAL (DRR_ERR_NOT_FINITE, DRR_ERR_ARGUMENT, DRR_ERR_RANGE).
  * `out` is untouched on failure. The scale a U16 slab records is its largest value / 65535.
  */
 DRR_NODISCARD drr_status drr_slab_encode_values(const float *values, size_t count, int32_t value_type, double scale,
