@@ -7,21 +7,10 @@
 
 #include <doctest/doctest.h>
 
+#include "config_support.hpp"
 #include "drr/drr.h"
 
 namespace drr::test {
-
-inline drr_config make_config(int threads, int max_views, int cols, int rows, uint32_t features) {
-    drr_config cfg;
-    std::memset(&cfg, 0, sizeof cfg);
-    cfg.struct_size = sizeof(drr_config);
-    cfg.threads = threads;
-    cfg.max_views = max_views;
-    cfg.max_cols = cols;
-    cfg.max_rows = rows;
-    cfg.features = features;
-    return cfg;
-}
 
 // 64-byte aligned memory for a context, freed with the object.
 struct ContextMemory {

@@ -30,8 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
     drr::fuzz::Input in(data, size);
     // A small configuration (the sizes themselves are checked by drr_context_size's own tests).
     const uint8_t shape = in.take<uint8_t>();
-    drr_config cfg = drr::fuzz::config_of(1 + (shape & 1), 1 + ((shape >> 1) & 1), 1 + in.take<uint8_t>() % 16,
-                                          1 + in.take<uint8_t>() % 16, in.take<uint8_t>() & 0x0f);
+    drr_config cfg = drr::test::make_config(1 + (shape & 1), 1 + ((shape >> 1) & 1), 1 + in.take<uint8_t>() % 16,
+                                            1 + in.take<uint8_t>() % 16, in.take<uint8_t>() & 0x0f);
     if (shape & 0x80) cfg.trilinear_step_mm = in.take<double>();
     static drr::fuzz::ContextMemory mem;
     if (!mem.init(cfg)) return 0;

@@ -41,7 +41,7 @@ struct World {
 World &world() {
     static World w = [] {
         World w;
-        drr_config cfg = drr::fuzz::config_of(1, 1, cols, rows, DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD);
+        drr_config cfg = drr::test::make_config(1, 1, cols, rows, DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD);
         cfg.slab_buffer_bytes = 1 << 16;  // the real slab is a few KiB; a small context keeps snapshots cheap
         expect(w.mem.init(cfg), "context");
         w.voxels.assign(n * n * n, 0);

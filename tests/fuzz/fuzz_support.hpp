@@ -8,6 +8,7 @@
 #include <cstring>
 #include <vector>
 
+#include "../config_support.hpp"
 #include "drr/drr.h"
 
 namespace drr::fuzz {
@@ -62,17 +63,5 @@ struct ContextMemory {
         return before.size() == size && std::memcmp(before.data(), bytes, size) == 0;
     }
 };
-
-inline drr_config config_of(int threads, int max_views, int cols, int rows, uint32_t features) {
-    drr_config cfg;
-    std::memset(&cfg, 0, sizeof cfg);
-    cfg.struct_size = sizeof cfg;
-    cfg.threads = threads;
-    cfg.max_views = max_views;
-    cfg.max_cols = cols;
-    cfg.max_rows = rows;
-    cfg.features = features;
-    return cfg;
-}
 
 }  // namespace drr::fuzz
