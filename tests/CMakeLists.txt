@@ -12,7 +12,7 @@ function(drr_add_test name)
   doctest_discover_tests(${name})
 endfunction()
 
-drr_add_test(test_core SOURCES test_binning.cpp test_lightfield.cpp test_optimizer.cpp test_siddon.cpp test_siddon_packet.cpp test_similarity.cpp
+drr_add_test(test_core SOURCES test_binning.cpp test_lightfield.cpp test_stiff_geometry.cpp test_optimizer.cpp test_siddon.cpp test_siddon_packet.cpp test_similarity.cpp
   test_trilinear.cpp
   LIBS drr_core)
 drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_register.cpp test_slab_format.cpp test_slab_render.cpp LIBS drr::drr)

@@ -48,11 +48,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
     const std::size_t voxels = std::size_t(volume.dims[0] > 0 && volume.dims[0] <= 6 ? volume.dims[0] : 1) *
                                std::size_t(volume.dims[1] > 0 && volume.dims[1] <= 6 ? volume.dims[1] : 1) *
                                std::size_t(volume.dims[2] > 0 && volume.dims[2] <= 6 ? volume.dims[2] : 1);
-    // Voxels from the input, both types' worth (the library reads only those its dims name, and
-    // refuses dims it cannot have been given memory for only by contract: keep dims <= 6 then).
+    // The voxels come from the input, 4 bytes each (room for either type). The library reads as
+    // many as the dims say, which the caller vouches for: dims beyond 6, with no memory behind them
+    // here, are made 0 instead, so the call is still made and must be refused.
     std::vector<float> storage(voxels);
     for (float &x : storage) x = in.take<float>();
-    if (volume.dims[0] > 6 || volume.dims[1] > 6 || volume.dims[2] > 6) volume.dims[0] = 0;  // stays invalid
+    if (volume.dims[0] > 6 || volume.dims[1] > 6 || volume.dims[2] > 6) volume.dims[0] = 0;
     volume.voxels = storage.data();
     double isocenter[3];
     for (double &x : isocenter) x = in.take<double>();
