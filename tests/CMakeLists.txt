@@ -15,7 +15,8 @@ endfunction()
 drr_add_test(test_core SOURCES test_binning.cpp test_lightfield.cpp test_stiff_geometry.cpp test_optimizer.cpp test_siddon.cpp test_siddon_packet.cpp test_similarity.cpp
   test_trilinear.cpp
   LIBS drr_core)
-drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_register.cpp test_slab_format.cpp test_slab_render.cpp LIBS drr::drr)
+drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_register.cpp test_slab_format.cpp test_slab_render.cpp
+  test_stiff_render.cpp LIBS drr::drr)
 if(NOT DRR_SANITIZE)
   drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
 endif()

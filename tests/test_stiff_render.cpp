@@ -1,0 +1,167 @@
+// Stiff geometry through drr.h (issue 5, part 1): whole images of a uniform box against the
+// closed form, pixel by pixel, at gimbal lock (ry = +-90 degrees), with the source inside the CT,
+// with detector pixels whose rays run along voxel faces (the classic defect-line case), and with
+// the CT moved out of every ray. Both ray-casting methods.
+#include <doctest/doctest.h>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "api_support.hpp"
+
+using namespace drr::test;
+
+namespace {
+
+constexpr int n = 24;
+constexpr double spacing = 2.0;
+constexpr float mu = 0.02f;
+
+// A box of mu over voxels 4..19 on every axis of a 24^3 grid of 2 mm centred on the origin
+// (voxel i is centred at -23 + 2i mm and fills +-1 mm): the box spans [-16, 16] mm.
+struct Box {
+    std::vector<float> voxels = std::vector<float>(std::size_t(n) * n * n, 0.0f);
+    double lo = -23.0 + 2.0 * 4 - 1.0, hi = -23.0 + 2.0 * 19 + 1.0;  // mm, every axis
+    ContextMemory mem;
+
+    explicit Box(const drr_view &view)
+        : mem(make_config(1, 1, view.cols, view.rows, DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
+        for (int k = 4; k < 20; ++k)
+            for (int j = 4; j < 20; ++j)
+                for (int i = 4; i < 20; ++i) voxels[(std::size_t(k) * n + j) * n + i] = mu;
+        const drr_volume volume = describe_volume(n, spacing, DRR_VOXEL_F32_MU, voxels.data());
+        REQUIRE(drr_set_volume(mem.ctx, &volume, origin_point()) == DRR_OK);
+        REQUIRE(drr_set_view(mem.ctx, 0, &view) == DRR_OK);
+    }
+};
+
+using Vec = std::array<double, 3>;
+
+// x_ct = R^T (x_room - t), R = Rz Ry Rx (degrees), the isocentre at the CT origin.
+Vec to_ct(const drr_pose &p, const Vec &x) {
+    const double d = M_PI / 180.0;
+    const double cx = std::cos(p.rx_deg * d), sx = std::sin(p.rx_deg * d), cy = std::cos(p.ry_deg * d),
+                 sy = std::sin(p.ry_deg * d), cz = std::cos(p.rz_deg * d), sz = std::sin(p.rz_deg * d);
+    const double r[3][3] = {{cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx},
+                            {sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx},
+                            {-sy, cy * sx, cy * cx}};
+    const Vec y = {x[0] - p.tx_mm, x[1] - p.ty_mm, x[2] - p.tz_mm};
+    Vec out{};
+    for (int i = 0; i < 3; ++i) out[i] = r[0][i] * y[0] + r[1][i] * y[1] + r[2][i] * y[2];
+    return out;
+}
+
+// mu times the length of source -> pixel inside the box, in double.
+double closed_form(const Box &box, const drr_view &view, const drr_pose &pose, int a, int b) {
+    Vec pixel{};
+    for (int i = 0; i < 3; ++i)
+        pixel[i] = view.detector_center_mm[i] + (a - 0.5 * (view.cols - 1)) * view.pixel_mm[0] * view.detector_u[i] +
+                   (b - 0.5 * (view.rows - 1)) * view.pixel_mm[1] * view.detector_v[i];
+    const Vec s = to_ct(pose, {view.source_mm[0], view.source_mm[1], view.source_mm[2]}), e = to_ct(pose, pixel);
+    double t0 = 0.0, t1 = 1.0;
+    for (int i = 0; i < 3; ++i) {
+        const double dir = e[i] - s[i];
+        if (dir == 0.0) {
+            if (s[i] < box.lo || s[i] > box.hi) return 0.0;
+            continue;
+        }
+        double ta = (box.lo - s[i]) / dir, tb = (box.hi - s[i]) / dir;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+    }
+    if (t1 <= t0) return 0.0;
+    const double len =
+        std::sqrt((e[0] - s[0]) * (e[0] - s[0]) + (e[1] - s[1]) * (e[1] - s[1]) + (e[2] - s[2]) * (e[2] - s[2]));
+    return double(mu) * (t1 - t0) * len;
+}
+
+// The worst error of the Siddon image against the closed form, relative to the thickest chord.
+double worst_siddon_error(Box &box, const drr_view &view, const drr_pose &pose) {
+    std::vector<float> image(std::size_t(view.cols) * view.rows, -1.0f);
+    REQUIRE(drr_render(box.mem.ctx, 0, DRR_METHOD_SIDDON, &pose, image.data(), image.size()) == DRR_OK);
+    double worst = 0.0, thickest = 0.0;
+    for (int b = 0; b < view.rows; ++b)
+        for (int a = 0; a < view.cols; ++a) {
+            const double want = closed_form(box, view, pose, a, b);
+            thickest = std::max(thickest, want);
+            worst = std::max(worst, std::abs(double(image[std::size_t(b) * view.cols + a]) - want));
+        }
+    REQUIRE(thickest > 0.0);
+    MESSAGE("worst error ", worst / thickest, " of the thickest chord");  // the figure docs/robustness.md quotes
+    return worst / thickest;
+}
+
+}  // namespace
+
+TEST_CASE("Stiff render: gimbal lock (ry = +-90 degrees) matches the closed form") {
+    drr_view view;
+    REQUIRE(drr_view_from_gantry(500.0, 800.0, 30.0, 40, 36, 1.6, &view) == DRR_OK);
+    Box box(view);
+    for (double ry : {90.0, -90.0}) {
+        CAPTURE(ry);
+        const drr_pose pose = {17.0, ry, -23.0, 1.5, -2.0, 0.7};
+        // Float images: the sum is rounded once to float (6e-8) on integrals of order 1.
+        CHECK(worst_siddon_error(box, view, pose) < 1e-6);
+    }
+}
+
+TEST_CASE("Stiff render: the source inside the CT integrates only from the source onwards") {
+    drr_view view;
+    std::memset(&view, 0, sizeof view);
+    const double source[3] = {1.3, -2.2, 4.1}, center[3] = {0.0, 0.0, -400.0};
+    for (int i = 0; i < 3; ++i) {
+        view.source_mm[i] = source[i];
+        view.detector_center_mm[i] = center[i];
+    }
+    view.detector_u[0] = 1.0;
+    view.detector_v[1] = -1.0;
+    view.pixel_mm[0] = view.pixel_mm[1] = 8.0;
+    view.cols = 30;
+    view.rows = 20;
+    Box box(view);
+    const drr_pose identity = {0, 0, 0, 0, 0, 0};
+    CHECK(worst_siddon_error(box, view, identity) < 1e-6);
+}
+
+TEST_CASE("Stiff render: rays along voxel faces (pixels on voxel boundaries) leave no defect lines") {
+    // A distant source (nearly parallel rays along z) and 41 x 41 pixels of one voxel's pitch at
+    // the isocentre, centred at even mm there: on voxel faces. Every ray runs within a hair of an
+    // x face and a y face through the whole volume.
+    drr_view view;
+    REQUIRE(drr_view_from_gantry(9.0e5, 9.0e5 + 100.0, 0.0, 41, 41, spacing * (9.0e5 + 100.0) / 9.0e5, &view) ==
+            DRR_OK);
+    Box box(view);
+    const drr_pose identity = {0, 0, 0, 0, 0, 0};
+    CHECK(worst_siddon_error(box, view, identity) < 1e-6);
+    // Inside the box's faces (pixels 14..26: x and y within +-12 mm) every ray is 32 mm of mu:
+    // the image is flat there, to float rounding, for both methods (a defect line would be a row
+    // or column off by a voxel's worth).
+    for (int32_t method : {DRR_METHOD_SIDDON, DRR_METHOD_TRILINEAR}) {
+        CAPTURE(method);
+        std::vector<float> image(41 * 41);
+        REQUIRE(drr_render(box.mem.ctx, 0, method, &identity, image.data(), image.size()) == DRR_OK);
+        float lo = 1e30f, hi = 0.0f;
+        for (int b = 14; b <= 26; ++b)
+            for (int a = 14; a <= 26; ++a) {
+                lo = std::min(lo, image[std::size_t(b) * 41 + a]);
+                hi = std::max(hi, image[std::size_t(b) * 41 + a]);
+            }
+        CHECK(lo > 0.0f);
+        CHECK((hi - lo) / hi < (method == DRR_METHOD_SIDDON ? 1e-5 : 1e-3));
+    }
+}
+
+TEST_CASE("Stiff render: a CT moved out of every ray gives an image of exact zeros") {
+    drr_view view;
+    REQUIRE(drr_view_from_gantry(1000.0, 1500.0, 0.0, 16, 16, 2.0, &view) == DRR_OK);
+    Box box(view);
+    for (const drr_pose &pose : {drr_pose{0, 0, 0, 5.0e5, 0, 0}, drr_pose{10, -20, 30, 0, -9.0e5, 0}}) {
+        for (int32_t method : {DRR_METHOD_SIDDON, DRR_METHOD_TRILINEAR}) {
+            std::vector<float> image(16 * 16, -1.0f);
+            REQUIRE(drr_render(box.mem.ctx, 0, method, &pose, image.data(), image.size()) == DRR_OK);
+            for (float x : image) CHECK(x == 0.0f);
+        }
+    }
+}
