@@ -40,11 +40,17 @@ double length(const double p0[3], const double p1[3]) {
                      (p1[2] - p0[2]) * (p1[2] - p0[2]));
 }
 
-// The walk places crossings to 1e-9 of the ray's length (its fixed-point lattice).
+// The walk places crossings to 1e-9 of the ray's length (its fixed-point lattice; measured 7e-13
+// at worst). The trilinear reference, at a quarter of the smallest spacing, gives mu times the
+// chord too in a uniform volume (its clamped field is constant and its step weights add up to the
+// chord): to 1e-12 of mu times the ray's length (measured 3e-15 at worst).
 void check_chord(const Uniform &u, const double p0[3], const double p1[3]) {
     const double got = u.integral(p0, p1), want = u.expected(p0, p1);
     CHECK(std::isfinite(got));
     CHECK(std::abs(got - want) <= 1e-9 * double(u.voxels[0]) * length(p0, p1) + 1e-300);
+    const double sampled = trilinear_line_integral(u.grid, u.grid.whole(), 0.25 * u.grid.min_spacing(), p0, p1);
+    CHECK(std::isfinite(sampled));
+    CHECK(std::abs(sampled - want) <= 1e-12 * double(u.voxels[0]) * length(p0, p1) + 1e-300);
 }
 
 }  // namespace
