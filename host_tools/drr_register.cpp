@@ -35,8 +35,6 @@ struct Options {
 
 const char *parameter_names[6] = {"rx_deg", "ry_deg", "rz_deg", "tx_mm", "ty_mm", "tz_mm"};
 
-std::array<double, 6> values(const drr_pose &p) { return {p.rx_deg, p.ry_deg, p.rz_deg, p.tx_mm, p.ty_mm, p.tz_mm}; }
-
 int run(const Options &o) {
     Scene scene = o.scene.empty() ? default_scene() : load_scene(o.scene);
     if (o.threads > 0) scene.threads = o.threads;
@@ -86,7 +84,7 @@ int run(const Options &o) {
     drr_register_result result;
     check(drr_register(session.context(), pointers.data(), &params, &start, &result), "drr_register");
 
-    const std::array<double, 6> from = values(start), to = values(result.pose);
+    const std::array<double, 6> from = pose_values(start), to = pose_values(result.pose);
     // JSON pieces: the parameters whose bit is set, and one number per parameter.
     const auto names_of = [](uint32_t bits) {
         std::string out = "[";

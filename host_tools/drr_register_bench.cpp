@@ -189,10 +189,7 @@ Row run_arm(const Arm &arm, const Scene &scene, Session &session, const std::vec
         weak += result.weak != 0;
         evaluations.push_back(result.evaluations);
         coarse.push_back(result.coarse_evaluations);
-        const double found[6] = {result.pose.rx_deg, result.pose.ry_deg, result.pose.rz_deg,
-                                 result.pose.tx_mm,  result.pose.ty_mm,  result.pose.tz_mm};
-        const double truth[6] = {trial.truth.rx_deg, trial.truth.ry_deg, trial.truth.rz_deg,
-                                 trial.truth.tx_mm,  trial.truth.ty_mm,  trial.truth.tz_mm};
+        const std::array<double, 6> found = pose_values(result.pose), truth = pose_values(trial.truth);
         for (int k = 0; k < 6; ++k) axis[k].push_back(std::abs(found[k] - truth[k]));
         if (log != nullptr) {
             *log << arm.method << ',' << arm.measure << ',' << arm.optimizer << ',' << arm.levels << ',' << arm.views

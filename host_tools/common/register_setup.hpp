@@ -1,5 +1,6 @@
 #pragma once
 // What the host tools need to call drr_register(): parameters from a scene, a clock, names.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,11 @@ inline constexpr int default_register_levels = 3;
 // leaves no room for it), at most max_evaluations poses, no time budget.
 drr_register_params scene_register_params(const Scene &scene, int32_t measure, int32_t method, int views,
                                           int max_evaluations);
+
+// rx, ry, rz, tx, ty, tz of a pose, in that order (the order of drr_register_result's bits).
+inline std::array<double, 6> pose_values(const drr_pose &p) {
+    return {p.rx_deg, p.ry_deg, p.rz_deg, p.tx_mm, p.ty_mm, p.tz_mm};
+}
 
 // The configuration of a controller that registers the scene's views with `method`.
 drr_config register_config(const Scene &scene, int32_t method, uint64_t slab_bytes);

@@ -25,8 +25,7 @@ struct AlignedBlob {
     std::size_t size = 0;
     explicit AlignedBlob(const std::vector<unsigned char> &blob)
         : storage(blob.size() + DRR_SLAB_ALIGNMENT), size(blob.size()) {
-        const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(storage.data());
-        data = storage.data() + (DRR_SLAB_ALIGNMENT - p % DRR_SLAB_ALIGNMENT) % DRR_SLAB_ALIGNMENT;
+        data = drr::fuzz::aligned_start(storage, DRR_SLAB_ALIGNMENT);
         if (size > 0) std::memcpy(data, blob.data(), size);
     }
 };

@@ -42,6 +42,12 @@ private:
     std::size_t at_ = 0;
 };
 
+// The first `alignment`-aligned byte of storage that has `alignment` spare bytes at its end.
+inline unsigned char *aligned_start(std::vector<unsigned char> &storage, std::size_t alignment) {
+    const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(storage.data());
+    return storage.data() + (alignment - p % alignment) % alignment;
+}
+
 // Context memory of DRR_CONTEXT_ALIGNMENT, kept for the process (fuzz targets reuse it).
 struct ContextMemory {
     std::vector<unsigned char> storage;
@@ -54,8 +60,7 @@ struct ContextMemory {
         size = drr_context_size(&cfg);
         if (size == 0) return false;
         storage.assign(size + DRR_CONTEXT_ALIGNMENT, 0);
-        const std::uintptr_t p = reinterpret_cast<std::uintptr_t>(storage.data());
-        bytes = storage.data() + (DRR_CONTEXT_ALIGNMENT - p % DRR_CONTEXT_ALIGNMENT) % DRR_CONTEXT_ALIGNMENT;
+        bytes = aligned_start(storage, DRR_CONTEXT_ALIGNMENT);
         return drr_context_init(bytes, size, &cfg, &ctx) == DRR_OK;
     }
     std::vector<unsigned char> snapshot() const { return std::vector<unsigned char>(bytes, bytes + size); }
