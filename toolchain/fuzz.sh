@@ -12,6 +12,12 @@ shift || true
 targets=("$@")
 if ((${#targets[@]} == 0)); then targets=(render slab metaimage scene); fi
 build=$root/build-fuzz
+# Prefixes each line with the seconds since the target started, so the log shows when coverage
+# last grew (libFuzzer's own lines count executions, not time).
+stamp_seconds() {
+  local start=$SECONDS line
+  while IFS= read -r line; do printf '%d %s\n' $((SECONDS - start)) "$line"; done
+}
 "$root/toolchain/setup.sh"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRR_BUILD_FUZZERS=ON \
   -DDRR_SANITIZE=address,undefined "-DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link" >/dev/null
@@ -22,6 +28,10 @@ for t in "${targets[@]}"; do
   echo "== fuzz_$t for $seconds s"
   ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$root/toolchain/lsan.supp "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$root/tests/fuzz/corpus/$t/" "$work" "$root/tests/fuzz/corpus/$t" \
-    2>"$build/fuzz_$t.log" || { echo "fuzz_$t: found a crash (see $build/fuzz_$t.log)"; tail -40 "$build/fuzz_$t.log"; }
-  grep -E "^stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)|cov: " "$build/fuzz_$t.log" | tail -5
+    2>&1 >/dev/null | stamp_seconds >"$build/fuzz_$t.log" ||
+    { echo "fuzz_$t: found a crash (see $build/fuzz_$t.log)"; tail -40 "$build/fuzz_$t.log"; }
+  grep -E " stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)|cov: " "$build/fuzz_$t.log" | tail -5
+  # The plateau: when coverage (edges) last grew, in seconds from the start.
+  awk '{ for (i = 1; i < NF; ++i) if ($i == "cov:" && $(i + 1) + 0 > best) { best = $(i + 1) + 0; at = $1; n = $2 } }
+       END { printf "coverage %d edges, last grown at %d s (%s)\n", best, at, n }' "$build/fuzz_$t.log"
 done
