@@ -61,13 +61,24 @@ Vec to_ct(const drr_pose &p, const Vec &x) {
     return out;
 }
 
-// mu times the length of source -> pixel inside the box, in double.
-double closed_form(const Box &box, const drr_view &view, const drr_pose &pose, int a, int b) {
+// The ray from the source to pixel (a, b) in the CT frame.
+struct Ray {
+    Vec source, pixel;
+    double length() const { return std::hypot(pixel[0] - source[0], pixel[1] - source[1], pixel[2] - source[2]); }
+};
+
+Ray ray_in_ct(const drr_view &view, const drr_pose &pose, int a, int b) {
     Vec pixel{};
     for (int i = 0; i < 3; ++i)
         pixel[i] = view.detector_center_mm[i] + (a - 0.5 * (view.cols - 1)) * view.pixel_mm[0] * view.detector_u[i] +
                    (b - 0.5 * (view.rows - 1)) * view.pixel_mm[1] * view.detector_v[i];
-    const Vec s = to_ct(pose, {view.source_mm[0], view.source_mm[1], view.source_mm[2]}), e = to_ct(pose, pixel);
+    return {to_ct(pose, {view.source_mm[0], view.source_mm[1], view.source_mm[2]}), to_ct(pose, pixel)};
+}
+
+// mu times the length of source -> pixel inside the box, in double.
+double closed_form(const Box &box, const drr_view &view, const drr_pose &pose, int a, int b) {
+    const Ray ray = ray_in_ct(view, pose, a, b);
+    const Vec &s = ray.source, &e = ray.pixel;
     double t0 = 0.0, t1 = 1.0;
     for (int i = 0; i < 3; ++i) {
         const double dir = e[i] - s[i];
@@ -81,9 +92,7 @@ double closed_form(const Box &box, const drr_view &view, const drr_pose &pose, i
         t1 = std::min(t1, tb);
     }
     if (t1 <= t0) return 0.0;
-    const double len =
-        std::sqrt((e[0] - s[0]) * (e[0] - s[0]) + (e[1] - s[1]) * (e[1] - s[1]) + (e[2] - s[2]) * (e[2] - s[2]));
-    return double(mu) * (t1 - t0) * len;
+    return double(mu) * (t1 - t0) * ray.length();
 }
 
 // The trilinear interpolant of the box's voxels at x (CT frame, mm), in double; zero beyond the
@@ -111,11 +120,8 @@ double interpolant(const Box &box, const Vec &x) {
 // voxel centres; between cuts the interpolant is a cubic in the ray parameter, which Simpson's
 // rule integrates exactly.
 double interpolant_integral(const Box &box, const drr_view &view, const drr_pose &pose, int a, int b) {
-    Vec pixel{};
-    for (int i = 0; i < 3; ++i)
-        pixel[i] = view.detector_center_mm[i] + (a - 0.5 * (view.cols - 1)) * view.pixel_mm[0] * view.detector_u[i] +
-                   (b - 0.5 * (view.rows - 1)) * view.pixel_mm[1] * view.detector_v[i];
-    const Vec s = to_ct(pose, {view.source_mm[0], view.source_mm[1], view.source_mm[2]}), e = to_ct(pose, pixel);
+    const Ray ray = ray_in_ct(view, pose, a, b);
+    const Vec &s = ray.source, &e = ray.pixel;
     std::vector<double> cuts = {0.0, 1.0};
     for (int i = 0; i < 3; ++i) {
         if (e[i] == s[i]) continue;
@@ -133,9 +139,7 @@ double interpolant_integral(const Box &box, const drr_view &view, const drr_pose
         const double t0 = cuts[c - 1], t1 = cuts[c];
         sum += (t1 - t0) / 6.0 * (at(t0) + 4.0 * at(0.5 * (t0 + t1)) + at(t1));
     }
-    const double len =
-        std::sqrt((e[0] - s[0]) * (e[0] - s[0]) + (e[1] - s[1]) * (e[1] - s[1]) + (e[2] - s[2]) * (e[2] - s[2]));
-    return sum * len;
+    return sum * ray.length();
 }
 
 // The worst error of a rendered image against its double reference, relative to the thickest
