@@ -1,10 +1,12 @@
 // Stiff and extreme geometry for the exact walk (issue 5, part 1), each case against its closed
 // form: rays with zero direction components, along voxel faces and edges, through corners,
-// tangent to the volume, missing it by one ulp; volumes of 1 x 1 x N, N x N x 1 and one voxel;
-// extreme anisotropy, tiny and huge spacing; HU extremes, all-zero and denormal volumes; and the
-// error of long paths (1e2 to 1e5 voxels) against the double-precision chord.
+// tangent to the volume, missing it by one ulp, starting or ending inside it; volumes of
+// 1 x 1 x N, N x N x 1 and one voxel; extreme anisotropy, tiny and huge spacing; HU extremes,
+// all-zero and denormal volumes; and the error of long paths (1e2 to 1e5 voxels) against the
+// double-precision chord.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -40,22 +42,32 @@ double length(const double p0[3], const double p1[3]) {
                      (p1[2] - p0[2]) * (p1[2] - p0[2]));
 }
 
+// The worst errors of one test case's chords, relative to mu times the ray's length; printed
+// when the case ends (the figures docs/robustness.md quotes).
+struct Worst {
+    double siddon = 0.0, trilinear = 0.0;
+    ~Worst() { MESSAGE("worst relative error: Siddon ", siddon, ", trilinear ", trilinear); }
+};
+
 // The walk places crossings to 1e-9 of the ray's length (its fixed-point lattice; measured 7e-13
 // at worst). The trilinear reference, at a quarter of the smallest spacing, gives mu times the
 // chord too in a uniform volume (its clamped field is constant and its step weights add up to the
 // chord): to 1e-12 of mu times the ray's length (measured 3e-15 at worst).
-void check_chord(const Uniform &u, const double p0[3], const double p1[3]) {
-    const double got = u.integral(p0, p1), want = u.expected(p0, p1);
+void check_chord(const Uniform &u, const double p0[3], const double p1[3], Worst &worst) {
+    const double got = u.integral(p0, p1), want = u.expected(p0, p1), scale = double(u.voxels[0]) * length(p0, p1);
     CHECK(std::isfinite(got));
-    CHECK(std::abs(got - want) <= 1e-9 * double(u.voxels[0]) * length(p0, p1) + 1e-300);
+    CHECK(std::abs(got - want) <= 1e-9 * scale + 1e-300);
     const double sampled = trilinear_line_integral(u.grid, u.grid.whole(), 0.25 * u.grid.min_spacing(), p0, p1);
     CHECK(std::isfinite(sampled));
-    CHECK(std::abs(sampled - want) <= 1e-12 * double(u.voxels[0]) * length(p0, p1) + 1e-300);
+    CHECK(std::abs(sampled - want) <= 1e-12 * scale + 1e-300);
+    worst.siddon = std::max(worst.siddon, std::abs(got - want) / scale);
+    worst.trilinear = std::max(worst.trilinear, std::abs(sampled - want) / scale);
 }
 
 }  // namespace
 
 TEST_CASE("Stiff: rays along one or two axes (zero direction components), inside and on the voxel faces") {
+    Worst worst;
     const Uniform u({7, 5, 9}, {1.25, 0.5, 2.0}, {-3.0, 1.0, -8.0}, 0.02f);
     // Along x only; along x and y with z fixed; the fixed coordinates inside voxels, on a face
     // between two voxels, on a voxel edge (two faces at once).
@@ -66,17 +78,18 @@ TEST_CASE("Stiff: rays along one or two axes (zero direction components), inside
             CAPTURE(y);
             CAPTURE(z);
             const double a[3] = {-20.0, y, z}, b[3] = {20.0, y, z};
-            check_chord(u, a, b);
+            check_chord(u, a, b, worst);
             const double c[3] = {-20.0, y - 10.0, z}, d[3] = {20.0, y + 10.0, z};
-            check_chord(u, c, d);
+            check_chord(u, c, d, worst);
         }
 }
 
 TEST_CASE("Stiff: rays through voxel corners, and a face between voxels of different mu") {
+    Worst worst;
     const Uniform u({6, 6, 6}, {1, 1, 1}, {0, 0, 0}, 0.05f);
     // The main diagonal of the grid passes through every voxel corner on it.
     const double a[3] = {-10.5, -10.5, -10.5}, b[3] = {15.5, 15.5, 15.5};
-    check_chord(u, a, b);
+    check_chord(u, a, b, worst);
     // A ray exactly on the face between a slab of mu 1 (x < 2.5) and mu 3 (x > 2.5): it takes one
     // side's value over the whole chord, never a mix or nothing.
     const std::array<int, 3> dims{6, 6, 6};
@@ -88,6 +101,7 @@ TEST_CASE("Stiff: rays through voxel corners, and a face between voxels of diffe
 }
 
 TEST_CASE("Stiff: rays tangent to the volume, and rays that miss it by one ulp, give zero or the chord") {
+    Worst worst;
     const Uniform u({4, 4, 4}, {2, 2, 2}, {0, 0, 0}, 0.1f);  // box [-1, 7]^3
     // Along the box's top face: the chord lies in the boundary, a set of zero volume. Either
     // answer is right; it must be one of them, finite.
@@ -101,38 +115,53 @@ TEST_CASE("Stiff: rays tangent to the volume, and rays that miss it by one ulp, 
     // One ulp inside: the whole chord.
     const double below = std::nextafter(7.0, 6.0);
     const double e[3] = {-5.0, below, 3.0}, f[3] = {12.0, below, 3.0};
-    check_chord(u, e, f);
+    check_chord(u, e, f, worst);
     // Grazing a box edge diagonally, one ulp outside both faces.
     const double g0[3] = {-5.0, above, std::nextafter(-1.0, -2.0)}, g1[3] = {12.0, above, std::nextafter(-1.0, -2.0)};
     CHECK(u.integral(g0, g1) == 0.0);
 }
 
+TEST_CASE("Stiff: rays that start, end, or start and end inside the volume integrate only their own part") {
+    Worst worst;
+    const Uniform u({10, 12, 8}, {2, 1.5, 3}, {-9, -8, -10}, 0.07f);  // box [-10, 10] x [-8.75, 8.75] x [-11.5, 11.5]
+    const double inside[3] = {1.3, -2.1, 0.4}, also_inside[3] = {-7.2, 6.6, -9.9}, outside[3] = {40.0, -30.0, 25.0};
+    check_chord(u, inside, outside, worst);      // starts inside (a source in the CT)
+    check_chord(u, outside, inside, worst);      // ends inside (a detector in the CT)
+    check_chord(u, inside, also_inside, worst);  // both: the whole segment, mu times its length
+    CHECK(u.expected(inside, also_inside) == doctest::Approx(0.07 * length(inside, also_inside)).epsilon(1e-7));
+    // Starting exactly on a voxel corner inside the volume, along a diagonal.
+    const double corner[3] = {-9.0 + 2 * 3 - 1, -8.0 + 1.5 * 5 - 0.75, -10.0 + 3 * 4 - 1.5}, away[3] = {30, 31.5, 34.5};
+    check_chord(u, corner, away, worst);
+}
+
 TEST_CASE("Stiff: volumes of 1 x 1 x N, N x N x 1 and a single voxel") {
+    Worst worst;
     const Uniform line({1, 1, 40}, {1, 1, 1}, {0, 0, 0}, 0.03f), sheet({30, 30, 1}, {1, 1, 1}, {0, 0, 0}, 0.03f),
         voxel({1, 1, 1}, {3, 3, 3}, {0, 0, 0}, 0.03f);
     const double along[2][3] = {{0.1, -0.2, -5.0}, {-0.1, 0.3, 50.0}};
-    check_chord(line, along[0], along[1]);
+    check_chord(line, along[0], along[1], worst);
     const double across[2][3] = {{-5.0, 0.2, 10.0}, {5.0, -0.1, 10.3}};
-    check_chord(line, across[0], across[1]);
+    check_chord(line, across[0], across[1], worst);
     const double through[2][3] = {{3.3, 4.4, -10.0}, {20.1, 17.2, 10.0}};
-    check_chord(sheet, through[0], through[1]);
+    check_chord(sheet, through[0], through[1], worst);
     const double in_plane[2][3] = {{-5.0, 7.3, 0.2}, {40.0, 12.1, -0.3}};
-    check_chord(sheet, in_plane[0], in_plane[1]);
+    check_chord(sheet, in_plane[0], in_plane[1], worst);
     const double corner_to_corner[2][3] = {{-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5}};
-    check_chord(voxel, corner_to_corner[0], corner_to_corner[1]);
+    check_chord(voxel, corner_to_corner[0], corner_to_corner[1], worst);
     const double oblique[2][3] = {{-4.0, 0.3, -0.7}, {4.0, -0.9, 1.1}};
-    check_chord(voxel, oblique[0], oblique[1]);
+    check_chord(voxel, oblique[0], oblique[1], worst);
 }
 
 TEST_CASE("Stiff: extreme anisotropy (0.1 x 0.1 x 10 mm), tiny (1e-3 mm) and huge (1e3 mm) spacing") {
+    Worst worst;
     const Uniform thin({64, 64, 6}, {0.1, 0.1, 10.0}, {0, 0, 0}, 0.02f),
         tiny({50, 40, 30}, {1e-3, 1e-3, 1e-3}, {0, 0, 0}, 50.0f), huge({20, 20, 20}, {1e3, 1e3, 1e3}, {0, 0, 0}, 1e-5f);
     const double a[2][3] = {{-1.0, 0.37, -20.0}, {7.3, 5.9, 70.0}};
-    check_chord(thin, a[0], a[1]);
+    check_chord(thin, a[0], a[1], worst);
     const double b[2][3] = {{-0.01, 0.013, 0.011}, {0.06, 0.027, 0.004}};
-    check_chord(tiny, b[0], b[1]);
+    check_chord(tiny, b[0], b[1], worst);
     const double c[2][3] = {{-5e3, 3.3e3, 1.7e3}, {2.4e4, 9.1e3, 1.5e4}};
-    check_chord(huge, c[0], c[1]);
+    check_chord(huge, c[0], c[1], worst);
 }
 
 TEST_CASE("Stiff: HU at -32768 and 32767, an all-zero volume and denormal mu") {
@@ -145,7 +174,13 @@ TEST_CASE("Stiff: HU at -32768 and 32767, an all-zero volume and denormal mu") {
         d.mu_water_per_mm = 0.02;
         const VoxelGrid g = grid_of(d);
         const double mu = 0.02 * std::max(0.0, 1.0 + hu / 1000.0);  // 0, and 33.767 times water
-        CHECK(siddon_line_integral(g, g.whole(), a, b) == doctest::Approx(mu * 5.0).epsilon(1e-7));
+        const double got = siddon_line_integral(g, g.whole(), a, b);
+        if (mu == 0.0) {
+            CHECK(got == 0.0);
+        } else {
+            MESSAGE("HU ", hu, ": relative error ", std::abs(got - mu * 5.0) / (mu * 5.0));
+            CHECK(got == doctest::Approx(mu * 5.0).epsilon(1e-7));
+        }
     }
     const Uniform zero({5, 5, 5}, {1, 1, 1}, {0, 0, 0}, 0.0f);
     CHECK(zero.integral(a, b) == 0.0);
@@ -153,8 +188,11 @@ TEST_CASE("Stiff: HU at -32768 and 32767, an all-zero volume and denormal mu") {
     const Uniform faint({5, 5, 5}, {1, 1, 1}, {0, 0, 0}, denormal);
     const double got = faint.integral(a, b);
     CHECK(std::isfinite(got));
-    // Denormals keep an absolute precision of 1.4e-45, not a relative one.
-    CHECK(std::abs(got - 5.0 * double(denormal)) <= 8.0 * double(std::numeric_limits<float>::denorm_min()));
+    // The walk sums in double, where a float denormal is an ordinary number: it keeps the walk's
+    // relative precision (measured 6e-14), no flush to zero, no slow path's NaN.
+    const double relative = std::abs(got - 5.0 * double(denormal)) / (5.0 * double(denormal));
+    MESSAGE("denormal mu: relative error ", relative);
+    CHECK(relative <= 1e-9);
 }
 
 TEST_CASE("Stiff: long paths, 1e2 to 1e5 voxels, stay within 1e-8 of the double chord (measured 9e-13 to 2.5e-9)") {
