@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <png.h>
+#include <sys/resource.h>
 #include <tiffio.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -570,6 +571,79 @@ std::string tiff_error(const std::string &path) {
     return error_of([&] { read_tiff_image(path); });
 }
 
+// Sends stderr to a file from construction to end(), which returns what was printed: libtiff's
+// default handlers would print there, the project's must not.
+class StderrCapture {
+public:
+    explicit StderrCapture(const std::string &path) : path_(path) {
+        std::fflush(stderr);
+        saved_ = ::dup(2);
+        file_ = std::fopen(path.c_str(), "w");
+        REQUIRE(file_);
+        ::dup2(::fileno(file_), 2);
+    }
+    ~StderrCapture() { restore(); }
+    std::string end() {
+        restore();
+        return read_file(path_);
+    }
+
+private:
+    void restore() {
+        if (!file_) return;
+        std::fflush(stderr);
+        ::dup2(saved_, 2);
+        ::close(saved_);
+        std::fclose(file_);
+        file_ = nullptr;
+    }
+    std::string path_;
+    int saved_ = -1;
+    std::FILE *file_ = nullptr;
+};
+
+// The bytes of a little-endian classic TIFF, for cutting and patching: the position of the value
+// field of `tag` in the first directory (the test fails if there is none).
+std::uint32_t get_u32(const std::string &b, std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, b.data() + at, 4);
+    return v;
+}
+void put_u16(std::string &b, std::size_t at, std::uint16_t v) { std::memcpy(&b[at], &v, 2); }
+void put_u32(std::string &b, std::size_t at, std::uint32_t v) { std::memcpy(&b[at], &v, 4); }
+std::size_t ifd_at(const std::string &b) {
+    REQUIRE(b.size() >= 8);
+    REQUIRE(b.substr(0, 4) == std::string("II*\0", 4));
+    return get_u32(b, 4);
+}
+std::size_t ifd_entries(const std::string &b) {
+    std::uint16_t n = 0;
+    std::memcpy(&n, b.data() + ifd_at(b), 2);
+    return n;
+}
+std::size_t tag_value_at(const std::string &b, std::uint16_t tag) {
+    const std::size_t ifd = ifd_at(b);
+    for (std::size_t e = 0; e < ifd_entries(b); ++e) {
+        std::uint16_t t = 0;
+        std::memcpy(&t, b.data() + ifd + 2 + 12 * e, 2);
+        if (t == tag) return ifd + 2 + 12 * e + 8;
+    }
+    FAIL("no tag ", tag, " in the TIFF directory");
+    return 0;
+}
+// b with the SHORT value of `tag` set to v.
+std::string with_short(std::string b, std::uint16_t tag, std::uint16_t v) {
+    put_u16(b, tag_value_at(b, tag), v);
+    return b;
+}
+// b with the value of `tag` made a LONG (type 4) of value v.
+std::string with_long(std::string b, std::uint16_t tag, std::uint32_t v) {
+    const std::size_t at = tag_value_at(b, tag);
+    put_u16(b, at - 6, 4);
+    put_u32(b, at, v);
+    return b;
+}
+
 }  // namespace
 
 TEST_CASE("TIFF: float images round trip bit for bit, row 0 first") {
@@ -665,13 +739,7 @@ TEST_CASE("TIFF: other formats are refused with a clear message, and libtiff pri
     write_raw_tiff(tmp.file("u32.tif"), cols, rows, 32, SAMPLEFORMAT_UINT, 1, u32.data());
     write_file(tmp.file("text.tif"), "this is not a TIFF file, just some text\n");
 
-    // Send stderr to a file while libtiff sees bad input: its default handlers would print there.
-    const std::string err_path = tmp.file("stderr.txt");
-    std::fflush(stderr);
-    const int saved = ::dup(2);
-    std::FILE *capture = std::fopen(err_path.c_str(), "w");
-    REQUIRE(capture);
-    ::dup2(::fileno(capture), 2);
+    StderrCapture capture(tmp.file("stderr.txt"));
     const std::string rgb_msg = tiff_error(tmp.file("rgb.tif"));
     const std::string s16_msg = tiff_error(tmp.file("s16.tif"));
     const std::string u32_msg = tiff_error(tmp.file("u32.tif"));
@@ -681,10 +749,7 @@ TEST_CASE("TIFF: other formats are refused with a clear message, and libtiff pri
         const float one = 1;
         write_tiff_float(tmp.file("no/such/folder/x.tif"), &one, 1, 1);
     });
-    std::fflush(stderr);
-    ::dup2(saved, 2);
-    ::close(saved);
-    std::fclose(capture);
+    const std::string printed = capture.end();
 
     CHECK(rgb_msg.find("rgb.tif: TIFF has 3 samples per pixel (channels), expected 1") != std::string::npos);
     CHECK(s16_msg.find("16-bit signed samples not supported") != std::string::npos);
@@ -693,10 +758,103 @@ TEST_CASE("TIFF: other formats are refused with a clear message, and libtiff pri
     CHECK(missing_msg.find("missing.tif: cannot open TIFF (") != std::string::npos);
     CHECK(write_msg.find("x.tif: cannot create TIFF") != std::string::npos);
     INFO(text_msg, "\n", missing_msg, "\n", write_msg);
-    CHECK(read_file(err_path) == "");
+    CHECK(printed == "");
 
     const float one = 1;
     CHECK(error_of([&] { write_tiff_float(tmp.file("zero.tif"), &one, 0, 1); }).find("0 x 1") != std::string::npos);
+}
+
+TEST_CASE("TIFF: cut, patched and oversized files are refused naming the file and the problem, libtiff silent") {
+    TempDir tmp("tiff_damaged");
+    // The project's own writer: 4 x 3 floats, one uncompressed strip of 48 bytes after the 8-byte
+    // header, then the directory (every value fits in its entry).
+    const std::vector<float> px(12, 1.5f);
+    write_tiff_float(tmp.file("good.tif"), px.data(), 4, 3);
+    const std::string good = read_file(tmp.file("good.tif"));
+    REQUIRE(get_u32(good, tag_value_at(good, TIFFTAG_STRIPOFFSETS)) == 8);
+    REQUIRE(get_u32(good, tag_value_at(good, TIFFTAG_STRIPBYTECOUNTS)) == 48);
+    REQUIRE(ifd_at(good) == 56);
+    const std::size_t ifd_bytes = 2 + 12 * ifd_entries(good) + 4;
+    REQUIRE(good.size() == 56 + ifd_bytes);
+
+    // The same file with the directory first and the pixels after it (read as the original), then
+    // cut 28 bytes short.
+    std::string front = good.substr(0, 8) + good.substr(56, ifd_bytes) + good.substr(8, 48);
+    put_u32(front, 4, 8);
+    put_u32(front, tag_value_at(front, TIFFTAG_STRIPOFFSETS), std::uint32_t(8 + ifd_bytes));
+    put_u32(front, 8 + ifd_bytes - 4, 0);  // no next directory
+    write_file(tmp.file("front.tif"), front);
+    CHECK(read_tiff_image(tmp.file("front.tif")).pixels == px);
+    front.resize(front.size() - 28);
+    std::string version = good;
+    version[2] = 41;
+    // A real palette image (with its colour map), written by libtiff.
+    {
+        TIFF *tif = TIFFOpen(tmp.file("palette.tif").c_str(), "w");
+        REQUIRE(tif);
+        TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, 4u);
+        TIFFSetField(tif, TIFFTAG_IMAGELENGTH, 3u);
+        TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, 1);
+        TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, 8);
+        TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_PALETTE);
+        std::vector<std::uint16_t> map(256, 1000);
+        TIFFSetField(tif, TIFFTAG_COLORMAP, map.data(), map.data(), map.data());
+        std::vector<std::uint8_t> row(4, 7);
+        for (std::uint32_t r = 0; r < 3; ++r) REQUIRE(TIFFWriteScanline(tif, row.data(), r, 0) >= 0);
+        TIFFClose(tif);
+    }
+    struct Case {
+        std::string name, bytes, message;
+    };
+    const Case cases[] = {
+        {"cut_header.tif", good.substr(0, 5),
+         "cut_header.tif: cannot open TIFF (" + tmp.file("cut_header.tif") + ": Cannot read TIFF header)"},
+        {"cut_ifd.tif", good.substr(0, 56 + 2 + 12 * 5),
+         "cut_ifd.tif: cannot open TIFF (TIFFFetchDirectory: Can not read TIFF directory"},
+        {"cut_pixels.tif", front,
+         "cut_pixels.tif: truncated pixel data: strip 0 has 48 bytes from byte " + std::to_string(8 + ifd_bytes) +
+             ", the " + std::to_string(front.size()) + "-byte file holds 20"},
+        {"zero_width.tif", with_short(good, TIFFTAG_IMAGEWIDTH, 0),
+         "zero_width.tif: cannot open TIFF (TIFFScanlineSize64: Computed scanline size is zero)"},
+        {"zero_height.tif", with_short(good, TIFFTAG_IMAGELENGTH, 0),
+         "zero_height.tif: cannot open TIFF (TIFFReadDirectory: Cannot handle zero number of strips)"},
+        {"offset.tif", with_long(good, TIFFTAG_STRIPOFFSETS, 1000),
+         "offset.tif: strip 0 starts at byte 1000, past the end of the " + std::to_string(good.size()) + "-byte file"},
+        {"version.tif", version,
+         "version.tif: cannot open TIFF (" + tmp.file("version.tif") +
+             ": Not a TIFF file, bad version number 41 (0x29))"},
+        {"palette.tif", read_file(tmp.file("palette.tif")),
+         "palette.tif: TIFF photometric interpretation 3 (palette, colour, ...) not supported"},
+        {"orientation.tif", with_short(good, TIFFTAG_ORIENTATION, ORIENTATION_BOTLEFT),
+         "orientation.tif: TIFF orientation 4 not supported (only top-left)"},
+        // Sizes: larger than a detector side (16384 pixels) is refused before anything else; a size
+        // the strips cannot hold is refused before the pixels are allocated.
+        {"wide.tif", with_long(good, TIFFTAG_IMAGEWIDTH, 16385),
+         "wide.tif: TIFF size 16385 x 3 not supported (1 to 16384 pixels a side"},
+        {"huge.tif", with_long(with_long(good, TIFFTAG_IMAGEWIDTH, 200000), TIFFTAG_IMAGELENGTH, 200000),
+         "huge.tif: TIFF size 200000 x 200000 not supported"},
+        {"claims.tif", with_short(with_short(good, TIFFTAG_IMAGEWIDTH, 8000), TIFFTAG_IMAGELENGTH, 8000),
+         "claims.tif: truncated pixel data: the strips hold 48 bytes, the 8000 x 8000 image needs 256000000"},
+    };
+    for (const Case &c : cases) write_file(tmp.file(c.name), c.bytes);
+
+    StderrCapture capture(tmp.file("stderr.txt"));
+    rusage before{};
+    ::getrusage(RUSAGE_SELF, &before);
+    std::vector<std::string> messages;
+    for (const Case &c : cases) messages.push_back(tiff_error(tmp.file(c.name)));
+    rusage after{};
+    ::getrusage(RUSAGE_SELF, &after);
+    const std::string printed = capture.end();
+
+    for (std::size_t k = 0; k < std::size(cases); ++k) {
+        INFO("file: ", cases[k].name, "\nexpected: ", cases[k].message, "\nmessage: ", messages[k]);
+        CHECK(messages[k].find(cases[k].message) != std::string::npos);
+    }
+    CHECK(printed == "");
+    // claims.tif asks for 8000 x 8000 floats (244 MiB): refused before they were allocated and
+    // zeroed, the peak resident size has not grown by that much (ru_maxrss is in KiB).
+    CHECK(after.ru_maxrss - before.ru_maxrss < 64 * 1024);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -15,3 +15,5 @@ target_include_directories(drr_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_features(drr_io PUBLIC cxx_std_17)
 # PUBLIC so that tests and tools can check files with the same libraries the writers use.
 target_link_libraries(drr_io PUBLIC TIFF::TIFF PNG::PNG ZLIB::ZLIB)
+# drr.h for its limits (DRR_MAX_DETECTOR_PIXELS bounds the TIFFs read); nothing of the core is linked.
+target_include_directories(drr_io PRIVATE $<TARGET_PROPERTY:drr::drr,INTERFACE_INCLUDE_DIRECTORIES>)

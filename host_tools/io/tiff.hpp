@@ -31,7 +31,8 @@ struct Image {
 // with. Integer samples are converted to float with their values unchanged (no scaling); a
 // min-is-white image is returned as stored.
 // Throws FileError for a missing or damaged file, more than one sample per pixel, a palette or
-// colour image, or another sample format or size.
+// colour image, another sample format, a side of 0 or above DRR_MAX_DETECTOR_PIXELS (no detector
+// is larger), or strips or tiles that the file's size cannot hold (checked before allocating).
 Image read_tiff_image(const std::string &path);
 
 }  // namespace drr::io

@@ -1,9 +1,10 @@
 // read_tiff_image (see tiff.hpp).
 #include <algorithm>
-#include <climits>
 #include <cstring>
+#include <filesystem>
 #include <vector>
 
+#include "drr/drr.h"
 #include "io/tiff.hpp"
 #include "io/tiff_file.hpp"
 
@@ -82,6 +83,41 @@ void read_tiles(const detail::TiffFile &f, Sample s, Image &img) {
         }
 }
 
+// Before the pixels are allocated: every strip (or tile) must lie inside the file, and uncompressed
+// ones must hold all the bytes the image needs. A damaged or hostile header that claims a large
+// image over a few bytes is refused here rather than after allocating what it claims.
+void check_striles(const detail::TiffFile &f, const std::string &path, std::uint32_t cols, std::uint32_t rows) {
+    TIFF *tif = f.get();
+    std::error_code ec;
+    const std::uint64_t file_bytes = std::filesystem::file_size(path, ec);
+    if (ec) f.fail("cannot get the file size: " + ec.message());
+    const bool tiled = TIFFIsTiled(tif) != 0;
+    const std::string kind = tiled ? "tile" : "strip";
+    const std::uint32_t count = TIFFNumberOfStrips(tif);
+    if (count == 0) f.fail("TIFF without " + kind + "s");
+    std::uint64_t held = 0;
+    for (std::uint32_t k = 0; k < count; ++k) {
+        const std::uint64_t at = TIFFGetStrileOffset(tif, k), bytes = TIFFGetStrileByteCount(tif, k);
+        const std::string which = kind + " " + std::to_string(k);
+        if (at >= file_bytes)
+            f.fail(which + " starts at byte " + std::to_string(at) + ", past the end of the " +
+                   std::to_string(file_bytes) + "-byte file");
+        if (bytes > file_bytes - at)
+            f.fail("truncated pixel data: " + which + " has " + std::to_string(bytes) + " bytes from byte " +
+                   std::to_string(at) + ", the " + std::to_string(file_bytes) + "-byte file holds " +
+                   std::to_string(file_bytes - at));
+        held += bytes;
+    }
+    std::uint16_t compression = COMPRESSION_NONE;
+    TIFFGetFieldDefaulted(tif, TIFFTAG_COMPRESSION, &compression);
+    if (compression != COMPRESSION_NONE) return;  // how much a codec inflates is its own business
+    const std::uint64_t needed =
+        tiled ? std::uint64_t(TIFFTileSize64(tif)) * count : std::uint64_t(TIFFScanlineSize64(tif)) * rows;
+    if (held < needed)
+        f.fail("truncated pixel data: the " + kind + "s hold " + std::to_string(held) + " bytes, the " +
+               std::to_string(cols) + " x " + std::to_string(rows) + " image needs " + std::to_string(needed));
+}
+
 }  // namespace
 
 Image read_tiff_image(const std::string &path) {
@@ -91,8 +127,11 @@ Image read_tiff_image(const std::string &path) {
     std::uint32_t width = 0, height = 0;
     if (!TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &width) || !TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &height))
         f.fail("TIFF without image size");
-    if (width == 0 || height == 0 || width > INT_MAX || height > INT_MAX)
-        f.fail("TIFF size " + std::to_string(width) + " x " + std::to_string(height) + " not supported");
+    // No radiograph is larger than a detector: the bound also keeps a damaged header from asking
+    // for gigabytes.
+    if (width == 0 || height == 0 || width > DRR_MAX_DETECTOR_PIXELS || height > DRR_MAX_DETECTOR_PIXELS)
+        f.fail("TIFF size " + std::to_string(width) + " x " + std::to_string(height) + " not supported (1 to " +
+               std::to_string(DRR_MAX_DETECTOR_PIXELS) + " pixels a side, as a detector)");
 
     std::uint16_t spp = 1;
     TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
@@ -108,6 +147,7 @@ Image read_tiff_image(const std::string &path) {
     if (TIFFGetField(tif, TIFFTAG_ORIENTATION, &orientation) && orientation != ORIENTATION_TOPLEFT)
         f.fail("TIFF orientation " + std::to_string(orientation) + " not supported (only top-left)");
     const Sample s = sample_kind(f);
+    check_striles(f, path, width, height);
 
     Image img;
     img.cols = int(width);
