@@ -21,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "io/metaimage.hpp"
 #include "io/tiff.hpp"
 
 namespace fs = std::filesystem;
@@ -293,6 +294,39 @@ struct LightFieldScene {
 };
 
 }  // namespace
+
+// max(0, 1 + NaN / 1000) is 0: a NaN voxel read as HU would silently become air.
+TEST_CASE("drr-render refuses a float CT with a NaN or infinite voxel, naming the file and the voxel") {
+    Workdir dir;
+    drr::io::Volume ct;
+    ct.dims = {8, 8, 8};
+    ct.kind = drr::io::VoxelKind::f32;
+    ct.f32.assign(ct.voxel_count(), 0.5f);  // not whole numbers: read as HU they become mu, not int16
+    ct.f32[3 + 8 * (4 + 8 * 5)] = std::nanf("");
+    drr::io::write_metaimage(dir / "nan.mha", ct, false);
+    ct.f32[7] = INFINITY;
+    ct.f32[8 * 8 * 8 - 1] = -INFINITY;
+    drr::io::write_metaimage(dir / "inf.mha", ct, false);
+    const std::string options = " --size 4x4 --pixel 1 -o " + dir / "x.tif";
+
+    const Result nan_hu = run(render_tool + " --ct " + dir / "nan.mha" + " --units hu" + options);
+    CHECK(nan_hu.exit_code != 0);
+    CHECK_MESSAGE(
+        mentions(nan_hu, "nan.mha: 1 voxel is not finite (NaN or infinity), the first at index 355, voxel (3, 4, 5)"),
+        nan_hu.output);
+    const Result inf_mu = run(render_tool + " --ct " + dir / "inf.mha" + " --units mu" + options);
+    CHECK(inf_mu.exit_code != 0);
+    CHECK_MESSAGE(
+        mentions(inf_mu, "inf.mha: 3 voxels are not finite (NaN or infinity), the first at index 7, voxel (7, 0, 0)"),
+        inf_mu.output);
+    CHECK_FALSE(fs::exists(dir / "x.tif"));
+    // The same CT without them renders.
+    ct.f32.assign(ct.voxel_count(), 0.5f);
+    drr::io::write_metaimage(dir / "finite.mha", ct, false);
+    const Result finite = run(render_tool + " --ct " + dir / "finite.mha" + " --units hu" + options);
+    CHECK_MESSAGE(finite.exit_code == 0, finite.output);
+    CHECK(fs::exists(dir / "x.tif"));
+}
 
 TEST_CASE("drr-slab --plan prints the slab and context sizes, and --max-bytes below the slab exits 2") {
     LightFieldScene lf;

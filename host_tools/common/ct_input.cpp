@@ -1,9 +1,11 @@
 #include "common/ct_input.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
+#include "io/file_error.hpp"
 #include "io/metaimage.hpp"
 #include "phantom/torso.hpp"
 
@@ -25,6 +27,23 @@ bool float_hu_to_short(io::Volume &v) {
     v.f32.shrink_to_fit();
     v.kind = io::VoxelKind::i16;
     return true;
+}
+
+// A NaN or infinite voxel has no attenuation to give: converted from HU it would become air
+// (max(0, NaN) is 0), used as mu it would poison every ray through it. Either way it is refused,
+// naming the file and where the first one is.
+void check_finite(const io::Volume &v, const std::string &path) {
+    const auto bad = [](float value) { return !std::isfinite(value); };
+    const auto first = std::find_if(v.f32.begin(), v.f32.end(), bad);
+    if (first == v.f32.end()) return;
+    const std::size_t n = std::size_t(first - v.f32.begin());
+    const std::size_t count = std::size_t(std::count_if(first, v.f32.end(), bad));
+    const std::size_t i = n % std::size_t(v.dims[0]), j = n / std::size_t(v.dims[0]) % std::size_t(v.dims[1]),
+                      k = n / (std::size_t(v.dims[0]) * std::size_t(v.dims[1]));
+    throw io::FileError(path, std::to_string(count) + (count == 1 ? " voxel is" : " voxels are") +
+                                  " not finite (NaN or infinity), the first at index " + std::to_string(n) +
+                                  ", voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " +
+                                  std::to_string(k) + ")");
 }
 
 void short_to_float(io::Volume &v) {
@@ -66,6 +85,7 @@ CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, do
     } else {
         ct.voxels = io::read_metaimage(path);
         ct.description = path;
+        if (ct.voxels.kind == io::VoxelKind::f32) check_finite(ct.voxels, path);
     }
     const double mu_water = mu_water_per_mm > 0.0 ? mu_water_per_mm : DRR_DEFAULT_MU_WATER_PER_MM;
     if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32 && !float_hu_to_short(ct.voxels))
