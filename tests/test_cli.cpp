@@ -738,9 +738,17 @@ TEST_CASE("drr-register recovers the pose of noise-free radiographs of two views
     REQUIRE_MESSAGE(text.exit_code == 0, text.output);
     CHECK(mentions(text, "evaluation budget reached"));
     CHECK(mentions(text, "tz_mm"));
-    const Result small = run(register_tool + " --scene " + lf.scene + " --radiograph " + lf.dir / "view0.tif" +
-                             " --radiograph " + lf.dir / "view1.tif");
+    // One radiograph for the one view of lf.scene (64 x 48), so that the count matches and the
+    // size is what is refused.
+    const std::vector<float> narrow(32 * 48, 1.0f);
+    drr::io::write_tiff_float(lf.dir / "narrow.tif", narrow.data(), 32, 48);
+    const Result small = run(register_tool + " --scene " + lf.scene + " --radiograph " + lf.dir / "narrow.tif");
     CHECK(small.exit_code != 0);
+    CHECK_MESSAGE(mentions(small, "narrow.tif: 32x48 pixels, view 0 has 64x48"), small.output);
+    // Two radiographs for that one view is the count, not the size.
+    const Result many = run(register_tool + " --scene " + lf.scene + radiographs);
+    CHECK(many.exit_code != 0);
+    CHECK_MESSAGE(mentions(many, "2 radiographs for a scene of 1 view(s)"), many.output);
     const Result measure = run(register_tool + " --scene " + two + radiographs + " --measure xyz");
     CHECK(measure.exit_code != 0);
     CHECK(mentions(measure, "xyz"));
