@@ -431,6 +431,18 @@ TEST_CASE("MetaImage: unsupported or invalid header values are refused, naming t
         {"Offset", "Offset = 0 nan 0", "Offset value 'nan' is not finite"},
         {"Offset", "Offset = 0 -inf 0", "Offset value '-inf' is not finite"},
         {"Origin", "Origin = 1 2 3", "Offset and Origin disagree"},
+        {"Origin", "Origin = 0 nan 0", "Origin value 'nan' is not finite"},
+        {"Position", "Position = inf 0 0", "Position value 'inf' is not finite"},
+        {"Offset", "Offset = 1e999 0 0", "Offset value '1e999' is out of range"},
+        {"ElementSpacing", "ElementSpacing = 2 1e999 2", "ElementSpacing value '1e999' is out of range"},
+        {"CompressedData", "CompressedData = True\nCompressedDataSize = 0", "CompressedDataSize = 0 must be positive"},
+        {"CompressedData", "CompressedData = True\nCompressedDataSize = -5",
+         "CompressedDataSize = -5 must be positive"},
+        {"CompressedData", "CompressedData = True\nCompressedDataSize = abc",
+         "CompressedDataSize value 'abc' is not an integer"},
+        // Checked when given, as the other optional keys, even where the data are not compressed.
+        {"CompressedData", "CompressedData = False\nCompressedDataSize = abc",
+         "CompressedDataSize value 'abc' is not an integer"},
         {"DimSize", "", "missing DimSize"},
         {"DimSize", "dimsize = 4 3 2", "missing DimSize"},  // keys are case-sensitive, as in MetaIO
         {"ElementType", "", "missing ElementType"},
@@ -442,6 +454,7 @@ TEST_CASE("MetaImage: unsupported or invalid header values are refused, naming t
         {"ElementDataFile", "ElementDataFile = LIST", "LIST"},
         {"ElementDataFile", "ElementDataFile = slice%03d.raw 1 10 1", "pattern"},
         {"ElementDataFile", "", "missing ElementDataFile"},
+        {"ElementDataFile", "ElementDataFile = ", "ElementDataFile is empty"},
         {"DimSize", "DimSize = 4 3 2\nDimSize = 4 3 2", "DimSize given twice"},
         {"Comment", "this line has no equals sign", "malformed header line"},
         {"Comment", "= 5", "malformed header line"},
@@ -478,6 +491,9 @@ TEST_CASE("MetaImage: too little, too much, or missing data is refused") {
     const std::string mhd = edit(pm_header, "ElementDataFile", "ElementDataFile = ct.raw");
     write_file(tmp.file("noraw.mhd"), mhd);
     check_refused(tmp.file("noraw.mhd"), "does not exist");
+    fs::create_directories(tmp.dir / "folder.raw");
+    write_file(tmp.file("folder.mhd"), edit(pm_header, "ElementDataFile", "ElementDataFile = folder.raw"));
+    check_refused(tmp.file("folder.mhd"), "folder.mhd: data file " + tmp.file("folder.raw") + " is a folder");
     write_file(tmp.file("ct.raw"), data.substr(0, 90));
     write_file(tmp.file("shortraw.mhd"), mhd);
     check_refused(tmp.file("shortraw.mhd"), "truncated data");

@@ -61,10 +61,15 @@ std::string to_text(double x) {
     return std::string(buf, r.ptr);
 }
 
-bool parse_double(std::string_view t, double &out) {
+enum class Number { ok, not_a_number, out_of_range };
+
+// out_of_range: a number whose magnitude a double cannot hold (1e999, or 1e-999 underflowing).
+Number parse_double(std::string_view t, double &out) {
     if (!t.empty() && t.front() == '+') t.remove_prefix(1);
     const auto r = std::from_chars(t.data(), t.data() + t.size(), out);
-    return r.ec == std::errc() && r.ptr == t.data() + t.size() && !t.empty();
+    if (t.empty() || r.ptr != t.data() + t.size()) return Number::not_a_number;
+    if (r.ec == std::errc::result_out_of_range) return Number::out_of_range;
+    return r.ec == std::errc() ? Number::ok : Number::not_a_number;
 }
 
 // The header as read: key -> value, both trimmed. Keys are case-sensitive, as in MetaIO.
@@ -112,8 +117,10 @@ public:
             fail(key + " has " + std::to_string(tokens.size()) + " values, expected " + std::to_string(N));
         std::array<double, N> out{};
         for (std::size_t i = 0; i < N; ++i) {
-            if (!parse_double(tokens[i], out[i]))
-                fail(key + " value '" + std::string(tokens[i]) + "' is not a number");
+            const Number n = parse_double(tokens[i], out[i]);
+            if (n == Number::out_of_range)
+                fail(key + " value '" + std::string(tokens[i]) + "' is out of range of a double");
+            if (n != Number::ok) fail(key + " value '" + std::string(tokens[i]) + "' is not a number");
             if (!std::isfinite(out[i])) fail(key + " value '" + std::string(tokens[i]) + "' is not finite");
         }
         return out;
@@ -222,10 +229,11 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
         if (const std::string *v = f.find(key); v && f.boolean(key, *v))
             f.fail(std::string(key) + " = True (big-endian data) not supported");
     if (const std::string *v = f.find("CompressedData")) h.compressed = f.boolean("CompressedData", *v);
-    if (const std::string *v = f.find("CompressedDataSize"); v && h.compressed) {
+    // Checked whenever given, as the other optional keys are; it only counts for compressed data.
+    if (const std::string *v = f.find("CompressedDataSize")) {
         const long long n = f.integer("CompressedDataSize", *v);
         if (n <= 0) f.fail("CompressedDataSize = " + std::to_string(n) + " must be positive");
-        h.compressed_bytes = static_cast<std::uint64_t>(n);
+        if (h.compressed) h.compressed_bytes = static_cast<std::uint64_t>(n);
     }
     if (const std::string *v = f.find("HeaderSize")) {
         // HeaderSize skips bytes at the start of the data file; -1 means "the data are the last
