@@ -494,6 +494,24 @@ TEST_CASE("MetaImage: too little, too much, or missing data is refused") {
     fs::create_directories(tmp.dir / "folder.raw");
     write_file(tmp.file("folder.mhd"), edit(pm_header, "ElementDataFile", "ElementDataFile = folder.raw"));
     check_refused(tmp.file("folder.mhd"), "folder.mhd: data file " + tmp.file("folder.raw") + " is a folder");
+    CHECK(error_of([&] { read_metaimage(tmp.file("noraw.mhd")); }).find("truncated") == std::string::npos);
+    // A header cut inside its ElementDataFile line names the start of a file: the message says the
+    // header may be cut (a whole .mhd without a final newline reads, see "relative to the header's
+    // folder" above).
+    write_file(tmp.file("cutname.mhd"), mhd.substr(0, mhd.size() - 3));
+    check_refused(tmp.file("cutname.mhd"),
+                  "cutname.mhd: data file " + tmp.file("ct.r") +
+                      " does not exist (the header ends inside the ElementDataFile line, without a newline: is it "
+                      "truncated?)");
+    write_file(tmp.file("cutlocal.mha"), pm_header.substr(0, pm_header.size() - 3));
+    check_refused(tmp.file("cutlocal.mha"),
+                  "cutlocal.mha: data file " + tmp.file("LOC") + " does not exist (the header ends inside");
+    // A NUL or control byte in a value is shown as '?', not the end of the message.
+    const std::string nul(1, '\0');
+    write_file(tmp.file("nul.mha"), edit(pm_header, "ElementType", "ElementType = MET_" + nul + "SHORT\x1b") + data);
+    check_refused(tmp.file("nul.mha"), "nul.mha: ElementType MET_?SHORT? not supported (only MET_SHORT and MET_FLOAT)");
+    write_file(tmp.file("nulname.mhd"), edit(pm_header, "ElementDataFile", "ElementDataFile = ct" + nul + ".raw"));
+    check_refused(tmp.file("nulname.mhd"), "nulname.mhd: data file " + tmp.file("ct?.raw") + " does not exist");
     write_file(tmp.file("ct.raw"), data.substr(0, 90));
     write_file(tmp.file("shortraw.mhd"), mhd);
     check_refused(tmp.file("shortraw.mhd"), "truncated data");

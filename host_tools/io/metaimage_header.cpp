@@ -80,7 +80,7 @@ public:
     [[noreturn]] void fail(const std::string &problem) const { throw FileError(path_, problem); }
 
     void add(std::string key, std::string value) {
-        if (values_.count(key)) fail(key + " given twice");
+        if (values_.count(key)) fail(printable(key) + " given twice");
         values_.emplace(std::move(key), std::move(value));
     }
 
@@ -97,7 +97,7 @@ public:
 
     long long integer(const std::string &key, const std::string &value) const {
         long long x = 0;
-        if (!parse_int(trim(value), x)) fail(key + " value '" + value + "' is not an integer");
+        if (!parse_int(trim(value), x)) fail(key + " value '" + printable(value) + "' is not an integer");
         return x;
     }
 
@@ -107,7 +107,7 @@ public:
         const std::string_view v = trim(value);
         if (v == "True" || v == "true" || v == "TRUE" || v == "T" || v == "1") return true;
         if (v == "False" || v == "false" || v == "FALSE" || v == "F" || v == "0") return false;
-        fail(key + " value '" + value + "' is not True or False");
+        fail(key + " value '" + printable(value) + "' is not True or False");
     }
 
     template <std::size_t N>
@@ -119,9 +119,9 @@ public:
         for (std::size_t i = 0; i < N; ++i) {
             const Number n = parse_double(tokens[i], out[i]);
             if (n == Number::out_of_range)
-                fail(key + " value '" + std::string(tokens[i]) + "' is out of range of a double");
-            if (n != Number::ok) fail(key + " value '" + std::string(tokens[i]) + "' is not a number");
-            if (!std::isfinite(out[i])) fail(key + " value '" + std::string(tokens[i]) + "' is not finite");
+                fail(key + " value '" + printable(tokens[i]) + "' is out of range of a double");
+            if (n != Number::ok) fail(key + " value '" + printable(tokens[i]) + "' is not a number");
+            if (!std::isfinite(out[i])) fail(key + " value '" + printable(tokens[i]) + "' is not finite");
         }
         return out;
     }
@@ -158,10 +158,18 @@ void check_identity(const Fields &f, const std::string &key) {
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c)
             if (std::fabs(m[std::size_t(3 * r + c)] - (r == c ? 1.0 : 0.0)) > identity_tolerance)
-                f.fail(key + " = " + *v + ": non-identity direction matrix not supported");
+                f.fail(key + " = " + printable(*v) + ": non-identity direction matrix not supported");
 }
 
 }  // namespace
+
+std::string printable(std::string_view text, std::size_t max_chars) {
+    std::string shown(text.substr(0, max_chars));
+    for (char &ch : shown)
+        if (static_cast<unsigned char>(ch) < 32 || static_cast<unsigned char>(ch) > 126) ch = '?';
+    if (text.size() > max_chars) shown += "...";
+    return shown;
+}
 
 std::size_t voxel_bytes(VoxelKind kind) { return kind == VoxelKind::i16 ? 2 : 4; }
 
@@ -177,6 +185,7 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
     int line_no = 0;
     bool have_data_file = false;
     bool ended = false;
+    bool data_file_unterminated = false;
     while (read_line(in, line, ended, total, f)) {
         ++line_no;
         const std::string_view text = trim(line);
@@ -189,15 +198,13 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
             f.fail("truncated header: the file ends inside line " + std::to_string(line_no) +
                    ", before ElementDataFile");
         if (key.empty()) {
-            std::string shown(text.substr(0, 40));
-            for (char &ch : shown)
-                if (static_cast<unsigned char>(ch) < 32 || static_cast<unsigned char>(ch) > 126) ch = '?';
-            f.fail("malformed header line " + std::to_string(line_no) + " '" + shown +
+            f.fail("malformed header line " + std::to_string(line_no) + " '" + printable(text, 40) +
                    "' (expected Key = Value; is this a MetaImage file?)");
         }
         f.add(std::string(key), std::string(trim(text.substr(eq + 1))));
         if (key == "ElementDataFile") {
             have_data_file = true;
+            data_file_unterminated = ended;
             break;
         }
     }
@@ -207,7 +214,7 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
 
     // 2. What kind of object and voxels. Optional keys that MetaIO defaults are checked when given.
     if (const std::string *v = f.find("ObjectType"); v && *v != "Image")
-        f.fail("ObjectType " + *v + " not supported (only Image)");
+        f.fail("ObjectType " + printable(*v) + " not supported (only Image)");
     const long long ndims = f.integer("NDims", f.require("NDims"));
     if (ndims != 3) f.fail("NDims = " + std::to_string(ndims) + " not supported (only 3)");
     if (const std::string *v = f.find("ElementNumberOfChannels")) {
@@ -220,7 +227,7 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
     else if (type == "MET_FLOAT")
         h.kind = VoxelKind::f32;
     else
-        f.fail("ElementType " + type + " not supported (only MET_SHORT and MET_FLOAT)");
+        f.fail("ElementType " + printable(type) + " not supported (only MET_SHORT and MET_FLOAT)");
 
     // 3. How the voxels are stored.
     if (const std::string *v = f.find("BinaryData"); v && !f.boolean("BinaryData", *v))
@@ -252,16 +259,16 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
         for (int a = 0; a < 3; ++a) {
             long long d = 0;
             if (!parse_int(tokens[std::size_t(a)], d))
-                f.fail("DimSize value '" + std::string(tokens[std::size_t(a)]) + "' is not an integer");
+                f.fail("DimSize value '" + printable(tokens[std::size_t(a)]) + "' is not an integer");
             if (d <= 0) f.fail("DimSize value " + std::to_string(d) + " is not positive");
             if (d > INT_MAX) f.fail("DimSize value " + std::to_string(d) + " is too large");
             h.dims[std::size_t(a)] = int(d);
-            if (count > SIZE_MAX / std::size_t(d)) f.fail("DimSize " + v + ": voxel count overflows");
+            if (count > SIZE_MAX / std::size_t(d)) f.fail("DimSize " + printable(v) + ": voxel count overflows");
             count *= std::size_t(d);
         }
         // A std::vector holds at most PTRDIFF_MAX bytes.
         if (count > std::size_t(PTRDIFF_MAX) / voxel_bytes(h.kind))
-            f.fail("DimSize " + v + ": data size overflows");
+            f.fail("DimSize " + printable(v) + ": data size overflows");
         h.voxel_count = count;
         h.data_bytes = count * voxel_bytes(h.kind);
     }
@@ -301,9 +308,10 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
     } else if (df.rfind("LIST", 0) == 0) {
         f.fail("ElementDataFile = LIST (one file per slice) not supported");
     } else if (df.find('%') != std::string::npos && split(df).size() > 1) {
-        f.fail("ElementDataFile = " + df + " (a file-name pattern) not supported");
+        f.fail("ElementDataFile = " + printable(df) + " (a file-name pattern) not supported");
     } else {
         h.data_file = df;
+        h.data_file_unterminated = data_file_unterminated;
     }
     return h;
 }

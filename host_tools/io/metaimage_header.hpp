@@ -7,6 +7,7 @@
 #include <istream>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "io/volume.hpp"
 
@@ -23,6 +24,9 @@ struct MetaHeader {
     std::optional<std::uint64_t> compressed_bytes;  // CompressedDataSize, when given
     bool local = false;                         // ElementDataFile = LOCAL: data follows the header
     std::string data_file;                      // otherwise the ElementDataFile value as written
+    // The data file's line is the header file's last and has no newline: a .mhd written that way,
+    // or a header cut inside that line (then data_file is only the start of the name).
+    bool data_file_unterminated = false;
 };
 
 // Reads "Key = Value" lines from `in` up to and including the ElementDataFile line and checks them.
@@ -32,6 +36,11 @@ struct MetaHeader {
 // Returns the checked header. Throws FileError for a malformed line, a key given twice, a missing
 // required key, or a value that is unsupported or out of range (see io/metaimage.hpp).
 MetaHeader read_metaimage_header(std::istream &in, const std::string &path);
+
+// text as an error message may show it: at most max_chars characters (then "..."), every byte
+// outside printable ASCII (a NUL would end the message early, a control character garble it)
+// shown as '?'.
+std::string printable(std::string_view text, std::size_t max_chars = 80);
 
 // The number of bytes of one voxel of `kind` in the file (2 for MET_SHORT, 4 for MET_FLOAT).
 std::size_t voxel_bytes(VoxelKind kind);

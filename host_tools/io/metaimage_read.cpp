@@ -25,11 +25,15 @@ constexpr std::uint64_t max_deflate_ratio = 1032;
 constexpr std::uint64_t deflate_overhead = 1024;  // wrapper and block headers, generously
 
 // what: "" for the header file itself (the message already names it), else e.g. "data file".
-[[noreturn]] void fail_open(const std::string &path, const std::string &what, const fs::path &file) {
+// missing_hint: added to the message when the file does not exist.
+[[noreturn]] void fail_open(const std::string &path, const std::string &what, const fs::path &file,
+                            const std::string &missing_hint = "") {
     const int err = errno;
-    const std::string name = what.empty() ? std::string("file") : what + " " + file.string();
+    // The data file's name comes from the header, which may hold any byte.
+    const std::string name =
+        what.empty() ? std::string("file") : what + " " + detail::printable(file.string(), std::string::npos);
     std::error_code ec;
-    if (!fs::exists(file, ec)) throw FileError(path, name + " does not exist");
+    if (!fs::exists(file, ec)) throw FileError(path, name + " does not exist" + missing_hint);
     if (fs::is_directory(file, ec)) throw FileError(path, name + " is a folder");
     throw FileError(path, "cannot open " + name + ": " + std::strerror(err));
 }
@@ -74,9 +78,14 @@ Volume read_metaimage(const std::string &path) {
         check_header_ends(header, path);
         fs::path file(h.data_file);
         if (file.is_relative()) file = fs::path(path).parent_path() / file;
+        // A header cut inside its last line leaves only the start of the data file's name.
+        const std::string hint = h.data_file_unterminated
+                                     ? " (the header ends inside the ElementDataFile line, without a newline:"
+                                       " is it truncated?)"
+                                     : "";
         if (fs::is_directory(file, ec)) fail_open(path, "data file", file);
         data_file.open(file, std::ios::binary);
-        if (!data_file) fail_open(path, "data file", file);
+        if (!data_file) fail_open(path, "data file", file, hint);
         available = size_of(path, file);
         data = &data_file;
     }
