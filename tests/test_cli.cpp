@@ -544,7 +544,7 @@ TEST_CASE("drr-render --method lightfield: close to Siddon in the search space, 
 TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key is refused, naming the key") {
     LightFieldScene lf;
     struct Bad {
-        std::string name, text, key;
+        std::string name, text, key, problem = "";
     };
     const std::string good = file_bytes(lf.scene);
     const auto edited = [&](const std::string &from, const std::string &to) {
@@ -553,6 +553,8 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
         REQUIRE_MESSAGE(at != std::string::npos, from);
         return text.replace(at, from.size(), to);
     };
+    std::string many_views = ap_view;  // one more than DRR_MAX_VIEWS
+    for (int k = 1; k < 65; ++k) many_views += ", " + ap_view;
     const Bad bad_scenes[] = {
         {"unknown.json", edited(R"("threads": 1)", R"("threads": 1, "colour": "blue")"), "'colour'"},
         {"misspelt.json", edited(R"("focal_mm": 20)", R"("focal": 20)"), "'focal'"},
@@ -561,6 +563,13 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
         // Found by fuzzing: a huge integer wrapped to an int and passed as the detector size.
         {"huge.json", edited(R"("rows": 48)", R"("rows": 2222222222222222512)"), ".rows"},
         {"step.json", edited(R"("threads": 1)", R"("threads": 1, "trilinear_step_mm": -1)"), "trilinear_step_mm"},
+        {"cut.json", good.substr(0, good.rfind('}')), "not valid JSON", "unexpected end of input"},
+        {"text.json", "this is not a scene\n", "not valid JSON", "invalid literal"},
+        {"overflow.json", edited(R"("threads": 1)", R"("threads": 1, "isocenter_ct_mm": [0, 1e999, 0])"),
+         "not valid JSON", "number overflow parsing '1e999'"},
+        {"zero.json", edited(R"("cols": 64)", R"("cols": 0)"), ".views[0].cols", "must be 1..16384"},
+        {"string.json", edited(R"("cols": 64)", R"("cols": "8")"), ".views[0].cols", "must be an integer"},
+        {"many.json", edited(ap_view, many_views), ".views", "must be an array of 1..64 views"},
     };
     for (const Bad &bad : bad_scenes) {
         CAPTURE(bad.name);
@@ -575,6 +584,7 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
             CHECK(refused.exit_code != 0);
             CHECK_MESSAGE(mentions(refused, bad.key), refused.output);
             CHECK_MESSAGE(mentions(refused, bad.name), refused.output);
+            if (!bad.problem.empty()) CHECK_MESSAGE(mentions(refused, bad.problem), refused.output);
         }
     }
     CHECK(mentions(run(slab_tool + " --plan --scene " + lf.dir / "type.json"), "u8"));
