@@ -151,6 +151,16 @@ TEST_CASE("Attach: each bad slab has its own status, and the slab attached befor
     expect_attach_refused(scene, blob.data(), blob.size() - 1, DRR_ERR_TRUNCATED, pose, image, "payload cut short");
     expect_attach_refused(scene, blob.data(), DRR_SLAB_HEADER_BYTES, DRR_ERR_TRUNCATED, pose, image,
                           "header alone");
+    // A blob is exactly header + payload: bytes past the payload are not a slab (a caller passing
+    // its allocation's rounded size, or two slabs back to back).
+    Blob longer(blob.size() + DRR_SLAB_ALIGNMENT);
+    std::memcpy(longer.data(), blob.data(), blob.size());
+    std::memset(longer.data() + blob.size(), 0, DRR_SLAB_ALIGNMENT);
+    for (std::size_t extra : {std::size_t(1), std::size_t(DRR_SLAB_ALIGNMENT)}) {
+        CAPTURE(extra);
+        expect_attach_refused(scene, longer.data(), blob.size() + extra, DRR_ERR_FORMAT, pose, image,
+                              "bytes past the payload");
+    }
     expect_attach_refused(scene, with_byte_flipped(blob, 0), DRR_ERR_FORMAT, pose, image, "magic");
     expect_attach_refused(scene, with_byte_flipped(blob, 7), DRR_ERR_FORMAT, pose, image, "magic, last byte");
     Blob newer = blob;
@@ -229,6 +239,37 @@ TEST_CASE("Attach: each bad slab has its own status, and the slab attached befor
     // And after all that the good slab attaches again.
     CHECK(drr_attach_slab(scene.ctx(), 0, blob.data(), blob.size()) == DRR_OK);
     CHECK(same_floats(scene.render(DRR_METHOD_LIGHTFIELD, pose), image));
+}
+
+TEST_CASE("Chunked load: the bytes announced are the slab's length, neither fewer nor more") {
+    Scene scene;
+    const Slab good = build_slab(scene);
+    const Blob &blob = good.blob;
+    Setup setup;
+    setup.slab_buffer_bytes = blob.size() + DRR_SLAB_ALIGNMENT;
+    Scene loader(setup);
+    Blob longer(blob.size() + DRR_SLAB_ALIGNMENT);
+    std::memcpy(longer.data(), blob.data(), blob.size());
+    std::memset(longer.data() + blob.size(), 0, DRR_SLAB_ALIGNMENT);
+    // Every announced byte arrives; the end refuses, changes nothing, and the view has no slab.
+    const auto refused_load = [&](std::size_t bytes, drr_status expected, const char *what) {
+        REQUIRE(drr_slab_load_begin(loader.ctx(), 0, bytes) == DRR_OK);
+        REQUIRE(drr_slab_load_chunk(loader.ctx(), 0, longer.data(), bytes) == DRR_OK);
+        const std::vector<unsigned char> before = loader.mem.snapshot();
+        const drr_status got = drr_slab_load_end(loader.ctx(), 0);
+        CHECK_MESSAGE(got == expected, what, ": got ", drr_status_string(got));
+        CHECK_MESSAGE(loader.mem.snapshot() == before, what, ": context changed");
+        expect_render_refused(loader.ctx(), 0, DRR_METHOD_LIGHTFIELD, identity, loader.pixels(), DRR_ERR_STATE, what);
+    };
+    refused_load(blob.size() - 1, DRR_ERR_TRUNCATED, "one byte of payload short");
+    refused_load(blob.size() + 1, DRR_ERR_FORMAT, "one byte past the payload");
+    refused_load(blob.size() + DRR_SLAB_ALIGNMENT, DRR_ERR_FORMAT, "an alignment's worth past the payload");
+    // The exact length loads, and renders as the borrowed slab.
+    REQUIRE(drr_slab_load_begin(loader.ctx(), 0, blob.size()) == DRR_OK);
+    REQUIRE(drr_slab_load_chunk(loader.ctx(), 0, blob.data(), blob.size()) == DRR_OK);
+    CHECK(drr_slab_load_end(loader.ctx(), 0) == DRR_OK);
+    REQUIRE(drr_attach_slab(scene.ctx(), 0, blob.data(), blob.size()) == DRR_OK);
+    CHECK(same_floats(loader.render(DRR_METHOD_LIGHTFIELD, identity), scene.render(DRR_METHOD_LIGHTFIELD, identity)));
 }
 
 TEST_CASE("Slice building: refusals leave the slice alone") {

@@ -114,7 +114,10 @@ Status Context::check_slab_blob(int view, const unsigned char *blob, std::size_t
     Status status = read_slab_header(blob, bytes, &h);
     if (status != Status::ok) return status;
     if (h.shard_count != 1) return Status::format;
-    if (h.payload_bytes > std::uint64_t(bytes - slab_header_bytes)) return Status::truncated;
+    // Exactly header + payload: shorter is cut off, longer is not a slab (two back to back, say).
+    const std::uint64_t after_header = std::uint64_t(bytes - slab_header_bytes);
+    if (h.payload_bytes > after_header) return Status::truncated;
+    if (h.payload_bytes < after_header) return Status::format;
     if (checksum64(blob + slab_header_bytes, std::size_t(h.payload_bytes)) != h.payload_checksum)
         return Status::checksum;
     // Line integrals are finite and >= 0: a sick builder's NaN would spread over whole pixels.

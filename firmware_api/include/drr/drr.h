@@ -391,10 +391,12 @@ DRR_NODISCARD drr_status drr_slab_read_header(const void *slab, size_t bytes, dr
 /*
  * Attaches a slab blob (header + payload, `bytes` long, DRR_SLAB_ALIGNMENT aligned) to view
  * `view`, borrowed: it must stay valid and unchanged while attached. Checks, in order: the header
- * as drr_slab_read_header() does, a whole slab (shard_count 1, else DRR_ERR_FORMAT), its length
- * (DRR_ERR_TRUNCATED), the payload checksum (DRR_ERR_CHECKSUM, one pass over the payload), the
+ * as drr_slab_read_header() does, a whole slab (shard_count 1, else DRR_ERR_FORMAT), its length,
+ * which must be exactly DRR_SLAB_HEADER_BYTES + payload_bytes (shorter: DRR_ERR_TRUNCATED; longer:
+ * DRR_ERR_FORMAT), the payload checksum (DRR_ERR_CHECKSUM, one pass over the payload), the
  * samples (finite and >= 0, else DRR_ERR_FORMAT; one more pass), then that it was made for this
- * CT (fingerprint), isocentre and view, with geometry derived from that view (DRR_ERR_MISMATCH). On any failure nothing is attached and an earlier slab stays.
+ * CT (fingerprint), isocentre and view, with geometry derived from that view (DRR_ERR_MISMATCH).
+ * On any failure nothing is attached and an earlier slab stays.
  * Needs DRR_FEATURE_LIGHTFIELD, a volume and the view set (DRR_ERR_STATE).
  * drr_set_volume() detaches slabs made for another CT or isocentre, drr_set_view() a view's slab
  * made for another view.
@@ -408,7 +410,7 @@ DRR_NODISCARD drr_status drr_attach_slab(drr_context *ctx, int32_t view, const v
  *     (<= slab_buffer_bytes, else DRR_ERR_CAPACITY; 0 or no buffer: DRR_ERR_ARGUMENT / UNSUPPORTED).
  *   drr_slab_load_chunk(): appends `bytes` bytes at `chunk` (more than expected: DRR_ERR_CAPACITY).
  *   drr_slab_load_end(): needs all the bytes (else DRR_ERR_TRUNCATED), then checks the slab as
- *     drr_attach_slab() does and attaches it. On failure the load stays open as it was (the view
+ *     drr_attach_slab() does, the bytes announced at begin being its length, and attaches it. On failure the load stays open as it was (the view
  *     has no slab): begin again, or detach.
  * A chunk call outside begin..end is DRR_ERR_STATE.
  */
