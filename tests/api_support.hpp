@@ -3,6 +3,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <doctest/doctest.h>
@@ -50,6 +51,32 @@ inline std::vector<int16_t> textured_phantom(int n) {
             }
     return v;
 }
+
+// Runs a call that must fail with `expected`, and checks that the context memory is byte for byte
+// unchanged.
+template <typename Call>
+void expect_refused(const ContextMemory &mem, drr_status expected, const char *what, Call call) {
+    const std::vector<unsigned char> before = mem.snapshot();
+    const drr_status got = call();
+    CHECK_MESSAGE(got == expected, std::string(what), ": got ", drr_status_string(got));
+    CHECK_MESSAGE(before == mem.snapshot(), std::string(what), ": context changed");
+}
+
+// An output of a call that must be refused: filled with a byte pattern that no call writes, so
+// that written() tells whether the call touched it.
+template <typename T>
+struct Unwritten {
+    static constexpr unsigned char pattern = 0xA5;
+    T value;
+
+    Unwritten() { std::memset(&value, pattern, sizeof value); }
+    bool written() const {
+        const auto *p = reinterpret_cast<const unsigned char *>(&value);
+        for (std::size_t i = 0; i < sizeof value; ++i)
+            if (p[i] != pattern) return true;
+        return false;
+    }
+};
 
 inline drr_volume describe_volume(int n, double spacing, int32_t type, const void *voxels) {
     drr_volume vol;

@@ -41,15 +41,6 @@ struct Scene {
     }
 };
 
-// Runs a call that must fail with `expected`, and checks that the context is byte-for-byte unchanged.
-template <typename Call>
-void expect_refused(Scene &scene, drr_status expected, Call call, const char *what) {
-    const std::vector<unsigned char> before = scene.mem.snapshot();
-    const drr_status got = call();
-    CHECK_MESSAGE(got == expected, what, ": got ", drr_status_string(got));
-    CHECK_MESSAGE(before == scene.mem.snapshot(), what, ": context changed");
-}
-
 drr_view gantry_view(int cols, int rows) {
     drr_view v;
     REQUIRE(drr_view_from_gantry(500.0, 700.0, 20.0, cols, rows, 2.0, &v) == DRR_OK);
@@ -145,7 +136,7 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
         drr_volume v = scene.vol;
         double iso[3] = {0, 0, 0};
         change(v, iso);
-        expect_refused(scene, expected, [&] { return drr_set_volume(scene.mem.ctx, &v, iso); }, what);
+        expect_refused(scene.mem, expected, what, [&] { return drr_set_volume(scene.mem.ctx, &v, iso); });
     };
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.voxels = nullptr; }, "NULL voxels");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.dims[1] = 0; }, "zero dim");
@@ -215,7 +206,7 @@ TEST_CASE("drr_set_view refuses degenerate views with their own status") {
     auto refuse = [&](drr_status expected, int index, auto change, const char *what) {
         drr_view v = scene.view;
         change(v);
-        expect_refused(scene, expected, [&] { return drr_set_view(scene.mem.ctx, index, &v); }, what);
+        expect_refused(scene.mem, expected, what, [&] { return drr_set_view(scene.mem.ctx, index, &v); });
     };
     const auto same = [](drr_view &) {};
     refuse(DRR_ERR_ARGUMENT, -1, same, "negative index");
@@ -275,8 +266,8 @@ TEST_CASE("drr_render refuses bad calls and leaves the image untouched") {
     std::vector<float> image(200, sentinel);
     auto refuse = [&](drr_status expected, int view, int32_t method, const drr_pose *pose, size_t len,
                       const char *what) {
-        expect_refused(scene, expected, [&] { return drr_render(scene.mem.ctx, view, method, pose, image.data(), len); },
-                       what);
+        expect_refused(scene.mem, expected, what,
+                       [&] { return drr_render(scene.mem.ctx, view, method, pose, image.data(), len); });
         for (float p : image) REQUIRE(p == sentinel);
     };
     drr_pose nan_pose = scene.pose;

@@ -24,10 +24,7 @@ namespace {
 // the slab attached before still renders `image` at `pose`.
 void expect_attach_refused(Scene &scene, const void *blob, std::size_t bytes, drr_status expected,
                            const drr_pose &pose, const std::vector<float> &image, const char *what) {
-    const std::vector<unsigned char> before = scene.mem.snapshot();
-    const drr_status got = drr_attach_slab(scene.ctx(), 0, blob, bytes);
-    CHECK_MESSAGE(got == expected, what, ": got ", drr_status_string(got));
-    CHECK_MESSAGE(scene.mem.snapshot() == before, what, ": context changed");
+    expect_refused(scene.mem, expected, what, [&] { return drr_attach_slab(scene.ctx(), 0, blob, bytes); });
     CHECK_MESSAGE(same_floats(scene.render(DRR_METHOD_LIGHTFIELD, pose), image), what, ": earlier slab lost");
 }
 
@@ -255,10 +252,7 @@ TEST_CASE("Chunked load: the bytes announced are the slab's length, neither fewe
     const auto refused_load = [&](std::size_t bytes, drr_status expected, const char *what) {
         REQUIRE(drr_slab_load_begin(loader.ctx(), 0, bytes) == DRR_OK);
         REQUIRE(drr_slab_load_chunk(loader.ctx(), 0, longer.data(), bytes) == DRR_OK);
-        const std::vector<unsigned char> before = loader.mem.snapshot();
-        const drr_status got = drr_slab_load_end(loader.ctx(), 0);
-        CHECK_MESSAGE(got == expected, what, ": got ", drr_status_string(got));
-        CHECK_MESSAGE(loader.mem.snapshot() == before, what, ": context changed");
+        expect_refused(loader.mem, expected, what, [&] { return drr_slab_load_end(loader.ctx(), 0); });
         expect_render_refused(loader.ctx(), 0, DRR_METHOD_LIGHTFIELD, identity, loader.pixels(), DRR_ERR_STATE, what);
     };
     refused_load(blob.size() - 1, DRR_ERR_TRUNCATED, "one byte of payload short");
