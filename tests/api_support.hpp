@@ -2,6 +2,7 @@
 // Helpers for tests that drive the library through drr.h.
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,6 +13,9 @@
 #include "drr/drr.h"
 
 namespace drr::test {
+
+inline constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
+inline constexpr double inf_value = std::numeric_limits<double>::infinity();
 
 // 64-byte aligned memory for a context, freed with the object.
 struct ContextMemory {

@@ -15,8 +15,6 @@ using namespace drr::test;
 
 namespace {
 
-constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
-constexpr double inf_value = std::numeric_limits<double>::infinity();
 constexpr float sentinel = 12345.5f;
 
 // A context with a volume and view 0 set, ready to render; view 1 is never set.

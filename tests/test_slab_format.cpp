@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -40,6 +41,78 @@ Slab slab_of_other_scene(Change change) {
     change(setup);
     Scene other(setup);
     return build_slab(other);
+}
+
+// The header's fields after its first 16 bytes (magic, version, header size), in the order and
+// the little-endian packed form that drr_slab_write_header() gives them ("Slab header: a NaN or an
+// infinity..." checks that this is so), so that a test can write a header it would refuse.
+enum class FieldKind { i32, u64, f64 };
+struct HeaderField {
+    const char *name;
+    std::size_t offset;  // in drr_slab_info
+    FieldKind kind;
+    int count;
+};
+#define DRR_HEADER_FIELD(member, kind, count) \
+    HeaderField { #member, offsetof(drr_slab_info, member), FieldKind::kind, count }
+#define DRR_HEADER_AXIS(axis)                                                        \
+    DRR_HEADER_FIELD(axis.first_mm, f64, 1), DRR_HEADER_FIELD(axis.step_mm, f64, 1), \
+        DRR_HEADER_FIELD(axis.count, i32, 1)
+constexpr HeaderField header_fields[] = {DRR_HEADER_FIELD(value_type, i32, 1),
+                                         DRR_HEADER_FIELD(scale, f64, 1),
+                                         DRR_HEADER_FIELD(search.lo, f64, 6),
+                                         DRR_HEADER_FIELD(search.hi, f64, 6),
+                                         DRR_HEADER_FIELD(focal_mm, f64, 1),
+                                         DRR_HEADER_FIELD(image_mm, f64, 1),
+                                         DRR_HEADER_FIELD(view.source_mm, f64, 3),
+                                         DRR_HEADER_FIELD(view.detector_center_mm, f64, 3),
+                                         DRR_HEADER_FIELD(view.detector_u, f64, 3),
+                                         DRR_HEADER_FIELD(view.detector_v, f64, 3),
+                                         DRR_HEADER_FIELD(view.pixel_mm, f64, 2),
+                                         DRR_HEADER_FIELD(view.cols, i32, 1),
+                                         DRR_HEADER_FIELD(view.rows, i32, 1),
+                                         DRR_HEADER_FIELD(isocenter_ct_mm, f64, 3),
+                                         DRR_HEADER_FIELD(ct_fingerprint, u64, 1),
+                                         DRR_HEADER_FIELD(normal, f64, 3),
+                                         DRR_HEADER_FIELD(axis_u, f64, 3),
+                                         DRR_HEADER_FIELD(axis_v, f64, 3),
+                                         DRR_HEADER_FIELD(focal_origin_mm, f64, 3),
+                                         DRR_HEADER_FIELD(image_origin_mm, f64, 3),
+                                         DRR_HEADER_AXIS(u),
+                                         DRR_HEADER_AXIS(v),
+                                         DRR_HEADER_AXIS(s),
+                                         DRR_HEADER_AXIS(t),
+                                         DRR_HEADER_FIELD(payload_bytes, u64, 1),
+                                         DRR_HEADER_FIELD(payload_checksum, u64, 1),
+                                         DRR_HEADER_FIELD(shard_index, i32, 1),
+                                         DRR_HEADER_FIELD(shard_count, i32, 1)};
+#undef DRR_HEADER_AXIS
+#undef DRR_HEADER_FIELD
+
+std::size_t field_bytes(FieldKind kind) { return kind == FieldKind::i32 ? 4 : 8; }
+
+// The header of `info` written without any check over the first 16 bytes of `header`, its
+// checksum made right: what a sick tool would write.
+std::vector<unsigned char> unchecked_header(const drr_slab_info &info, std::vector<unsigned char> header) {
+    const auto *from = reinterpret_cast<const unsigned char *>(&info);
+    std::size_t at = 16;
+    for (const HeaderField &field : header_fields)
+        for (int i = 0; i < field.count; ++i) {
+            const std::size_t size = field_bytes(field.kind);
+            uint64_t bits = 0;
+            if (field.kind == FieldKind::i32) {
+                uint32_t word;
+                std::memcpy(&word, from + field.offset + std::size_t(i) * size, size);
+                bits = word;
+            } else {
+                std::memcpy(&bits, from + field.offset + std::size_t(i) * size, size);
+            }
+            for (std::size_t b = 0; b < size; ++b) header[at++] = uint8_t(bits >> (8 * b));
+        }
+    uint64_t sum = 0;
+    REQUIRE(drr_slab_checksum(header.data(), DRR_SLAB_HEADER_BYTES - 8, &sum) == DRR_OK);
+    for (std::size_t b = 0; b < 8; ++b) header[DRR_SLAB_HEADER_BYTES - 8 + b] = uint8_t(sum >> (8 * b));
+    return header;
 }
 
 }  // namespace
@@ -126,6 +199,78 @@ TEST_CASE("Slab header: drr_slab_read_header gives back what drr_slab_write_head
         CHECK(drr_slab_write_header(&info, out.data(), out.size() - 1) == DRR_ERR_MEMORY);
         CHECK(out == before);
     }
+}
+
+TEST_CASE("Slab header: a NaN or an infinity in any number, or a bad count, is refused by writing and by reading") {
+    Scene scene;
+    const Slab slab = build_slab(scene);
+    const std::vector<unsigned char> written(slab.blob.data(), slab.blob.data() + DRR_SLAB_HEADER_BYTES);
+    // Only magic, version and header size: every other byte comes from the fields.
+    std::vector<unsigned char> blank(DRR_SLAB_HEADER_BYTES, 0);
+    std::memcpy(blank.data(), written.data(), 16);
+    // The table above is drr_slab_write_header()'s layout: it gives back the very bytes.
+    REQUIRE(unchecked_header(slab.info, blank) == written);
+
+    // Writing refuses `bad` and leaves the buffer alone; reading the same fields with a right
+    // checksum refuses them and leaves *out alone; so does attaching them with the payload.
+    const auto refused = [&](const drr_slab_info &bad, const std::string &what) {
+        CAPTURE(what);
+        std::vector<unsigned char> out(DRR_SLAB_HEADER_BYTES, 0x5a);
+        CHECK(drr_slab_write_header(&bad, out.data(), out.size()) == DRR_ERR_FORMAT);
+        CHECK(std::all_of(out.begin(), out.end(), [](unsigned char b) { return b == 0x5a; }));
+        const std::vector<unsigned char> header = unchecked_header(bad, blank);
+        Unwritten<drr_slab_info> read;
+        CHECK(drr_slab_read_header(header.data(), header.size(), &read.value) == DRR_ERR_FORMAT);
+        CHECK_FALSE(read.written());
+        Blob blob = slab.blob;
+        std::memcpy(blob.data(), header.data(), header.size());
+        expect_refused(scene.mem, DRR_ERR_FORMAT, what.c_str(),
+                       [&] { return drr_attach_slab(scene.ctx(), 0, blob.data(), blob.size()); });
+    };
+    int numbers = 0;
+    for (const HeaderField &field : header_fields) {
+        if (field.kind != FieldKind::f64) continue;
+        for (int i = 0; i < field.count; ++i, ++numbers)
+            for (double bad : {nan_value, inf_value, -inf_value}) {
+                drr_slab_info info = slab.info;
+                std::memcpy(reinterpret_cast<unsigned char *>(&info) + field.offset + std::size_t(i) * sizeof(double),
+                            &bad, sizeof bad);
+                refused(info, std::string(field.name) + "[" + std::to_string(i) + "] = " + std::to_string(bad));
+            }
+    }
+    CHECK(numbers == 55);  // every double of drr_slab_info
+
+    // Counts: the value type, the detector, the sample grid (at least 2 a side; the payload size
+    // made to agree where the counts give one), the shard.
+    const auto with_count = [&](int32_t drr_slab_info::*member, int32_t value) {
+        drr_slab_info info = slab.info;
+        info.*member = value;
+        return info;
+    };
+    const auto with_axis_count = [&](drr_slab_axis drr_slab_info::*axis, int32_t value) {
+        drr_slab_info info = slab.info;
+        (info.*axis).count = value;
+        if (value >= 1) info.payload_bytes = slab_samples(info) * sizeof(float);
+        return info;
+    };
+    for (int32_t type : {0, -1, DRR_SLAB_U16 + 1})
+        refused(with_count(&drr_slab_info::value_type, type), "value_type = " + std::to_string(type));
+    for (int32_t side : {0, -1})
+        for (int32_t drr_view::*member : {&drr_view::cols, &drr_view::rows}) {
+            drr_slab_info info = slab.info;
+            info.view.*member = side;
+            refused(info,
+                    std::string(member == &drr_view::cols ? "view.cols" : "view.rows") + " = " + std::to_string(side));
+        }
+    const std::pair<const char *, drr_slab_axis drr_slab_info::*> axes[] = {
+        {"u", &drr_slab_info::u}, {"v", &drr_slab_info::v}, {"s", &drr_slab_info::s}, {"t", &drr_slab_info::t}};
+    for (const auto &[name, axis] : axes)
+        for (int32_t count : {-1, 0, 1})
+            refused(with_axis_count(axis, count), std::string(name) + ".count = " + std::to_string(count));
+    for (int32_t count : {-1, 0})
+        refused(with_count(&drr_slab_info::shard_count, count), "shard_count = " + std::to_string(count));
+    for (int32_t index : {-1, 1})  // of shard_count 1
+        refused(with_count(&drr_slab_info::shard_index, index), "shard_index = " + std::to_string(index));
 }
 
 TEST_CASE("Attach: each bad slab has its own status, and the slab attached before stays") {
