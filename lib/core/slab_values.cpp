@@ -43,7 +43,8 @@ bool slab_values_valid(SlabValueType type, const unsigned char *bytes, std::size
 Status encode_slab_values(const float *values, std::size_t count, SlabValueType type, double scale,
                           unsigned char *out) {
     if (type != SlabValueType::f32 && type != SlabValueType::f16 && type != SlabValueType::u16) return Status::argument;
-    if (type == SlabValueType::u16 && (!std::isfinite(scale) || !(scale > 0.0))) return Status::argument;
+    if (type == SlabValueType::u16 && !std::isfinite(scale)) return Status::not_finite;
+    if (type == SlabValueType::u16 && !(scale > 0.0)) return Status::argument;
     for (std::size_t i = 0; i < count; ++i) {
         if (!std::isfinite(values[i])) return Status::not_finite;
         if (values[i] < 0.0f) return Status::argument;
