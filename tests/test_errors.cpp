@@ -144,7 +144,9 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.spacing_mm[2] = nan_value; }, "NaN spacing");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.spacing_mm[2] = inf_value; }, "inf spacing");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.origin_mm[0] = -inf_value; }, "inf origin");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.origin_mm[1] = nan_value; }, "NaN origin");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &, double *iso) { iso[1] = nan_value; }, "NaN isocentre");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &, double *iso) { iso[2] = inf_value; }, "inf isocentre");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.voxel_type = 7; }, "unknown voxel type");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.spacing_mm[0] = 0.5 * DRR_MIN_SPACING_MM; },
            "spacing below the limit");
@@ -156,10 +158,12 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
            "isocentre beyond the limit");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.mu_water_per_mm = -0.02; }, "negative mu water");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.mu_water_per_mm = nan_value; }, "NaN mu water");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.mu_water_per_mm = inf_value; }, "inf mu water");
     // Found by fuzzing: a mu of water of 1e151 per mm rendered infinite line integrals.
     refuse(DRR_ERR_RANGE, [](drr_volume &v, double *) { v.mu_water_per_mm = std::nextafter(DRR_MAX_MU_WATER_PER_MM, 2.0); },
            "mu water beyond the limit");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.air_threshold_hu = inf_value; }, "inf threshold");
+    refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.air_threshold_hu = nan_value; }, "NaN threshold");
 
     std::vector<float> mu(Scene::n * Scene::n * Scene::n, 0.01f);
     mu[100] = std::numeric_limits<float>::quiet_NaN();
@@ -211,6 +215,8 @@ TEST_CASE("drr_set_view refuses degenerate views with their own status") {
     refuse(DRR_ERR_CAPACITY, 2, same, "index beyond max_views");
     refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.source_mm[2] = nan_value; }, "NaN source");
     refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.detector_u[0] = inf_value; }, "inf axis");
+    refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.detector_v[1] = inf_value; }, "inf v axis");
+    refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.detector_center_mm[0] = nan_value; }, "NaN detector centre");
     refuse(DRR_ERR_NOT_FINITE, 1, [](drr_view &v) { v.pixel_mm[1] = nan_value; }, "NaN pitch");
     refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.pixel_mm[0] = 0.0; }, "zero pitch");
     refuse(DRR_ERR_ARGUMENT, 1, [](drr_view &v) { v.pixel_mm[1] = -1.0; }, "negative pitch");
@@ -220,6 +226,7 @@ TEST_CASE("drr_set_view refuses degenerate views with their own status") {
     refuse(DRR_ERR_CAPACITY, 1, [](drr_view &v) { v.rows = 11; }, "taller than max_rows");
     refuse(DRR_ERR_GEOMETRY, 1, [](drr_view &v) { v.detector_u[0] *= 1.01; v.detector_u[2] *= 1.01; }, "non-unit u");
     refuse(DRR_ERR_GEOMETRY, 1, [](drr_view &v) { for (double &x : v.detector_v) x = 0.0; }, "zero-length v");
+    refuse(DRR_ERR_GEOMETRY, 1, [](drr_view &v) { for (double &x : v.detector_u) x = 0.0; }, "zero-length u");
     refuse(DRR_ERR_GEOMETRY, 1, [](drr_view &v) { std::memcpy(v.detector_v, v.detector_u, sizeof v.detector_u); },
            "parallel axes");
     refuse(DRR_ERR_GEOMETRY, 1,
@@ -248,9 +255,15 @@ TEST_CASE("drr_view_from_gantry refuses bad numbers and leaves its output alone"
     drr_view out;
     std::memset(&out, 0x5A, sizeof out);
     drr_view copy = out;
-    CHECK(drr_view_from_gantry(nan_value, 1500, 0, 8, 8, 1, &out) == DRR_ERR_NOT_FINITE);
-    CHECK(drr_view_from_gantry(1000, inf_value, 0, 8, 8, 1, &out) == DRR_ERR_NOT_FINITE);
-    CHECK(drr_view_from_gantry(1000, 1500, nan_value, 8, 8, 1, &out) == DRR_ERR_NOT_FINITE);
+    // Each of its numbers (SAD, SID, gantry angle, pitch) NaN or infinite.
+    for (int k = 0; k < 4; ++k)
+        for (double bad : {nan_value, inf_value, -inf_value}) {
+            CAPTURE(k);
+            CAPTURE(bad);
+            double x[4] = {1000, 1500, 0, 1};
+            x[k] = bad;
+            CHECK(drr_view_from_gantry(x[0], x[1], x[2], 8, 8, x[3], &out) == DRR_ERR_NOT_FINITE);
+        }
     CHECK(drr_view_from_gantry(0, 1500, 0, 8, 8, 1, &out) == DRR_ERR_ARGUMENT);
     CHECK(drr_view_from_gantry(1000, -5, 0, 8, 8, 1, &out) == DRR_ERR_ARGUMENT);
     CHECK(drr_view_from_gantry(1000, 1500, 0, 0, 8, 1, &out) == DRR_ERR_ARGUMENT);

@@ -293,12 +293,11 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     const float *radiographs[2] = {images[0].data(), images[1].data()};
-    const auto refused = [&](drr_context *ctx, const drr_register_params &p, drr_status expected) {
-        drr_register_result r;
-        std::memset(&r, 0xA5, sizeof r);
-        drr_register_result before = r;
-        CHECK(drr_register(ctx, radiographs, &p, &identity, &r) == expected);
-        CHECK(std::memcmp(&r, &before, sizeof r) == 0);
+    const auto refused = [&](drr_context *ctx, const drr_register_params &p, drr_status expected,
+                             const drr_pose &start = identity) {
+        Unwritten<drr_register_result> r;
+        CHECK(drr_register(ctx, radiographs, &p, &start, &r.value) == expected);
+        CHECK_FALSE(r.written());
     };
     drr_register_params p = params(DRR_MEASURE_NCC);
     p.struct_size = 4;
@@ -317,6 +316,32 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
     p = params(DRR_MEASURE_NCC);
     p.search.lo[2] = NAN;
     refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    p = params(DRR_MEASURE_NCC);
+    p.search.hi[3] = inf_value;
+    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    p = params(DRR_MEASURE_NCC);
+    p.initial_step[1] = nan_value;
+    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    p = params(DRR_MEASURE_NCC);
+    p.final_step[5] = inf_value;
+    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    // A time budget that is not a number of seconds, with a clock to measure it.
+    for (double seconds : {nan_value, inf_value}) {
+        CAPTURE(seconds);
+        p = params(DRR_MEASURE_NCC);
+        p.max_seconds = seconds;
+        p.clock = [](void *) { return 0.0; };
+        refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    }
+    // A start pose with a NaN or an infinity.
+    for (double bad : {nan_value, -inf_value})
+        for (double drr_pose::*parameter : {&drr_pose::rx_deg, &drr_pose::ry_deg, &drr_pose::rz_deg, &drr_pose::tx_mm,
+                                            &drr_pose::ty_mm, &drr_pose::tz_mm}) {
+            CAPTURE(bad);
+            drr_pose start = identity;
+            start.*parameter = bad;
+            refused(s.mem.ctx, params(DRR_MEASURE_NCC), DRR_ERR_NOT_FINITE, start);
+        }
     p = params(DRR_MEASURE_NCC);
     p.search.lo[5] = 11.0;  // above hi
     refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -451,6 +452,20 @@ TEST_CASE("Slab planning: refusals leave the output alone") {
     CHECK(plan(search_space, focal_mm, -image_mm, DRR_SLAB_F32) == DRR_ERR_ARGUMENT);
     CHECK(plan(search_space, focal_mm, 1e-6, DRR_SLAB_F32) == DRR_ERR_ARGUMENT);  // too many samples
     CHECK(plan(search_space, focal_mm, image_mm, 0) == DRR_ERR_ARGUMENT);
+    for (double bad : {nan_value, inf_value}) {
+        CAPTURE(bad);
+        CHECK(plan(search_space, bad, image_mm, DRR_SLAB_F32) == DRR_ERR_NOT_FINITE);
+        CHECK(plan(search_space, focal_mm, bad, DRR_SLAB_F32) == DRR_ERR_NOT_FINITE);
+        for (int k = 0; k < 6; ++k) {
+            CAPTURE(k);
+            drr_search_space sick = search_space;
+            sick.lo[k] = bad;
+            CHECK(plan(sick, focal_mm, image_mm, DRR_SLAB_F32) == DRR_ERR_NOT_FINITE);
+            sick = search_space;
+            sick.hi[k] = bad;
+            CHECK(plan(sick, focal_mm, image_mm, DRR_SLAB_F32) == DRR_ERR_NOT_FINITE);
+        }
+    }
     CHECK(plan(search_space, focal_mm, image_mm, DRR_SLAB_U16 + 1) == DRR_ERR_ARGUMENT);
     CHECK(plan(search_space, focal_mm, image_mm, DRR_SLAB_F32, 1) == DRR_ERR_CAPACITY);
     CHECK(plan(search_space, focal_mm, image_mm, DRR_SLAB_F32, -1) == DRR_ERR_ARGUMENT);
@@ -552,4 +567,41 @@ TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and s
     float f32_out = 1.0f;
     CHECK(drr_slab_encode_values(&beyond, 1, DRR_SLAB_F32, 1.0, &f32_out) == DRR_ERR_RANGE);
     CHECK(f32_out == 1.0f);
+}
+
+TEST_CASE("Encoding slab values: each bad value or scale has its own status, and the output stays untouched") {
+    const float nan_float = std::numeric_limits<float>::quiet_NaN();
+    const float inf_float = std::numeric_limits<float>::infinity();
+    // The bad value comes last: nothing may be written before it is found.
+    const auto refused = [](float bad, int32_t type, double scale, drr_status expected) {
+        CAPTURE(bad);
+        CAPTURE(type);
+        CAPTURE(scale);
+        const float values[3] = {1.0f, 2.0f, bad};
+        Unwritten<std::array<unsigned char, sizeof values>> out;
+        CHECK(drr_slab_encode_values(values, 3, type, scale, out.value.data()) == expected);
+        CHECK_FALSE(out.written());
+    };
+    for (int32_t type : {DRR_SLAB_F32, DRR_SLAB_F16, DRR_SLAB_U16}) {
+        refused(nan_float, type, 1e-3, DRR_ERR_NOT_FINITE);
+        refused(inf_float, type, 1e-3, DRR_ERR_NOT_FINITE);
+        refused(-0.5f, type, 1e-3, DRR_ERR_ARGUMENT);
+        refused(-inf_float, type, 1e-3, DRR_ERR_NOT_FINITE);
+    }
+    // A U16 scale: finite (DRR_ERR_NOT_FINITE) and > 0 (DRR_ERR_ARGUMENT); the other types ignore it.
+    for (double scale : {nan_value, inf_value, -inf_value}) refused(3.0f, DRR_SLAB_U16, scale, DRR_ERR_NOT_FINITE);
+    for (double scale : {0.0, -1e-3}) refused(3.0f, DRR_SLAB_U16, scale, DRR_ERR_ARGUMENT);
+    refused(3.0f, DRR_SLAB_U16, 1e-5, DRR_ERR_RANGE);  // 300000 units
+    for (int32_t type : {0, DRR_SLAB_U16 + 1}) refused(3.0f, type, 1.0, DRR_ERR_ARGUMENT);
+    const float value = 3.0f;
+    uint16_t out = 0;
+    CHECK(drr_slab_encode_values(&value, 1, DRR_SLAB_F16, nan_value, &out) == DRR_OK);
+    CHECK(out == to_half(value));
+    CHECK(drr_slab_encode_values(&value, 1, DRR_SLAB_U16, 1e-3, &out) == DRR_OK);
+    CHECK(out == 3000);
+    // NULL arrays: only for no values.
+    CHECK(drr_slab_encode_values(nullptr, 1, DRR_SLAB_F32, 1.0, &out) == DRR_ERR_ARGUMENT);
+    CHECK(drr_slab_encode_values(&value, 1, DRR_SLAB_F32, 1.0, nullptr) == DRR_ERR_ARGUMENT);
+    CHECK(out == 3000);
+    CHECK(drr_slab_encode_values(nullptr, 0, DRR_SLAB_F32, 1.0, nullptr) == DRR_OK);
 }

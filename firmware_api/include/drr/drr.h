@@ -344,7 +344,8 @@ DRR_NODISCARD drr_status drr_ct_fingerprint(const drr_context *ctx, uint64_t *ou
  *   search: in. focal_mm, image_mm: sample spacing, > 0.
  *   value_type: DRR_SLAB_*.
  * Errors: DRR_ERR_UNSUPPORTED without DRR_FEATURE_LIGHTFIELD, DRR_ERR_STATE without volume or
- * view, DRR_ERR_ARGUMENT for reversed bounds or too many samples, DRR_ERR_GEOMETRY when some pose
+ * view, DRR_ERR_NOT_FINITE for a NaN or an infinity in `search`, focal_mm or image_mm,
+ * DRR_ERR_ARGUMENT for reversed bounds or too many samples, DRR_ERR_GEOMETRY when some pose
  * in the search space puts part of the volume box outside the space between source and detector.
  */
 DRR_NODISCARD drr_status drr_slab_plan(const drr_context *ctx, int32_t view, const drr_search_space *search,
@@ -364,10 +365,13 @@ DRR_NODISCARD drr_status drr_slab_render_slice(drr_context *ctx, const drr_slab_
 /*
  * Encodes `count` line integrals as slab samples of `value_type`, little-endian, to `out`
  * (count * 4 bytes for F32, count * 2 otherwise): F32 as they are, F16 rounded to nearest even
- * (a value that rounds beyond 65504 is DRR_ERR_RANGE), U16 as round(value / scale) (scale > 0
- * and finite; a value that rounds above 65535 units is DRR_ERR_RANGE). Values must be finite,
- * >= 0 and at most DRR_MAX_LINE_INTEGRAL (DRR_ERR_NOT_FINITE, DRR_ERR_ARGUMENT, DRR_ERR_RANGE).
- * `out` is untouched on failure. The scale a U16 slab records is its largest value / 65535.
+ * (a value that rounds beyond 65504 is DRR_ERR_RANGE), U16 as round(value / scale) (scale finite,
+ * else DRR_ERR_NOT_FINITE, and > 0, else DRR_ERR_ARGUMENT; the other types ignore it; a value that
+ * rounds above 65535 units is DRR_ERR_RANGE). Values must be finite, >= 0 and at most
+ * DRR_MAX_LINE_INTEGRAL (DRR_ERR_NOT_FINITE, DRR_ERR_ARGUMENT, DRR_ERR_RANGE). `values` and `out`
+ * may be NULL only when count is 0 (else DRR_ERR_ARGUMENT); an unknown value_type is
+ * DRR_ERR_ARGUMENT. `out` is untouched on failure. The scale a U16 slab records is its largest
+ * value / 65535.
  */
 DRR_NODISCARD drr_status drr_slab_encode_values(const float *values, size_t count, int32_t value_type, double scale,
                                                 void *out);
