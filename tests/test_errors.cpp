@@ -2,8 +2,10 @@
 // neither its outputs nor the context.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <set>
 #include <string>
@@ -112,10 +114,40 @@ TEST_CASE("Calls on a missing or never-initialised context are out of order") {
     drr_view view = gantry_view(4, 4);
     drr_pose pose{};
     float image[16];
+    // Arguments that would pass the checks after the context's: only the context is wrong.
+    const drr_search_space search = {{0, 0, 0, 0, 0, 0}, {1, 1, 1, 1, 1, 1}};
+    drr_slab_info info;
+    std::memset(&info, 0, sizeof info);
+    info.version = DRR_SLAB_FORMAT_VERSION;
+    alignas(DRR_SLAB_ALIGNMENT) unsigned char blob[DRR_SLAB_HEADER_BYTES] = {};
+    drr_register_params params;
+    std::memset(&params, 0, sizeof params);
+    params.struct_size = sizeof params;
+    const float *radiographs[1] = {image};
     for (drr_context *ctx : {static_cast<drr_context *>(nullptr), fake}) {
+        CAPTURE(ctx);
+        for (float &p : image) p = sentinel;
         CHECK(drr_set_volume(ctx, &vol, origin_point()) == DRR_ERR_STATE);
         CHECK(drr_set_view(ctx, 0, &view) == DRR_ERR_STATE);
         CHECK(drr_render(ctx, 0, DRR_METHOD_SIDDON, &pose, image, 16) == DRR_ERR_STATE);
+        Unwritten<uint64_t> fingerprint;
+        CHECK(drr_ct_fingerprint(ctx, &fingerprint.value) == DRR_ERR_STATE);
+        CHECK_FALSE(fingerprint.written());
+        Unwritten<drr_slab_info> planned;
+        CHECK(drr_slab_plan(ctx, 0, &search, 8.0, 2.0, DRR_SLAB_F32, &planned.value) == DRR_ERR_STATE);
+        CHECK_FALSE(planned.written());
+        CHECK(drr_slab_render_slice(ctx, &info, 0, 0, image, 16) == DRR_ERR_STATE);
+        CHECK(drr_attach_slab(ctx, 0, blob, sizeof blob) == DRR_ERR_STATE);
+        CHECK(drr_slab_load_begin(ctx, 0, sizeof blob) == DRR_ERR_STATE);
+        CHECK(drr_slab_load_chunk(ctx, 0, blob, sizeof blob) == DRR_ERR_STATE);
+        CHECK(drr_slab_load_end(ctx, 0) == DRR_ERR_STATE);
+        CHECK(drr_detach_slab(ctx, 0) == DRR_ERR_STATE);
+        Unwritten<drr_register_result> result;
+        CHECK(drr_register(ctx, radiographs, &params, &pose, &result.value) == DRR_ERR_STATE);
+        CHECK_FALSE(result.written());
+        for (float p : image) CHECK(p == sentinel);
+        // Nor is the memory that merely looks like a context written.
+        CHECK(std::all_of(std::begin(garbage), std::end(garbage), [](unsigned char b) { return b == 0xA5; }));
     }
     // A fresh context has neither volume nor view.
     const drr_config cfg = make_config(1, 1, 4, 4, DRR_FEATURE_SIDDON);
