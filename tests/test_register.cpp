@@ -293,45 +293,61 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     const float *radiographs[2] = {images[0].data(), images[1].data()};
-    const auto refused = [&](drr_context *ctx, const drr_register_params &p, drr_status expected,
-                             const drr_pose &start = identity) {
+    // A call that must be refused with `expected`, leaving the context's bytes and the result alone.
+    const auto refused_call = [](const ContextMemory &mem, drr_context *ctx, const float *const *images,
+                                 const drr_register_params *p, const drr_pose *start, drr_status expected,
+                                 const char *what) {
         Unwritten<drr_register_result> r;
-        CHECK(drr_register(ctx, radiographs, &p, &start, &r.value) == expected);
-        CHECK_FALSE(r.written());
+        expect_refused(mem, expected, what, [&] { return drr_register(ctx, images, p, start, &r.value); });
+        CHECK_MESSAGE(!r.written(), what, ": result written");
+    };
+    const auto refused = [&](const Setup &setup, const drr_register_params &p, drr_status expected,
+                             const drr_pose &start = identity) {
+        refused_call(setup.mem, setup.mem.ctx, radiographs, &p, &start, expected, "bad parameters");
     };
     drr_register_params p = params(DRR_MEASURE_NCC);
     p.struct_size = 4;
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(7);
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(DRR_MEASURE_NCC);
     p.views = 3;
-    refused(s.mem.ctx, p, DRR_ERR_CAPACITY);
+    refused(s, p, DRR_ERR_CAPACITY);
     p = params(DRR_MEASURE_NCC);
     p.final_step[4] = 0.0;
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(DRR_MEASURE_NCC);
     p.initial_step[0] = 0.001;  // below the final step
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(DRR_MEASURE_NCC);
     p.search.lo[2] = NAN;
-    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    refused(s, p, DRR_ERR_NOT_FINITE);
     p = params(DRR_MEASURE_NCC);
     p.search.hi[3] = inf_value;
-    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    refused(s, p, DRR_ERR_NOT_FINITE);
     p = params(DRR_MEASURE_NCC);
     p.initial_step[1] = nan_value;
-    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    refused(s, p, DRR_ERR_NOT_FINITE);
     p = params(DRR_MEASURE_NCC);
     p.final_step[5] = inf_value;
-    refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+    refused(s, p, DRR_ERR_NOT_FINITE);
     // A time budget that is not a number of seconds, with a clock to measure it.
     for (double seconds : {nan_value, inf_value}) {
         CAPTURE(seconds);
         p = params(DRR_MEASURE_NCC);
         p.max_seconds = seconds;
         p.clock = [](void *) { return 0.0; };
-        refused(s.mem.ctx, p, DRR_ERR_NOT_FINITE);
+        refused(s, p, DRR_ERR_NOT_FINITE);
+    }
+    // A clock whose first reading is not a time: refused before any work (binning, gradients) is
+    // done in the context's buffers.
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION}) {
+        CAPTURE(measure);
+        p = params(measure);
+        p.levels = 2;
+        p.max_seconds = 1.0;
+        p.clock = [](void *) { return nan_value; };
+        refused(s, p, DRR_ERR_NOT_FINITE);
     }
     // A start pose with a NaN or an infinity.
     for (double bad : {nan_value, -inf_value})
@@ -340,47 +356,47 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
             CAPTURE(bad);
             drr_pose start = identity;
             start.*parameter = bad;
-            refused(s.mem.ctx, params(DRR_MEASURE_NCC), DRR_ERR_NOT_FINITE, start);
+            refused(s, params(DRR_MEASURE_NCC), DRR_ERR_NOT_FINITE, start);
         }
     p = params(DRR_MEASURE_NCC);
     p.search.lo[5] = 11.0;  // above hi
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(DRR_MEASURE_NCC);
     p.max_evaluations = 0;
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(DRR_MEASURE_NCC);
     p.max_evaluations = DRR_FIRMNESS_EVALUATIONS;  // no room for a search beside the probes
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p.firmness = 2;
     p.max_evaluations = 100;
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(DRR_MEASURE_MUTUAL_INFORMATION);
     p.firmness = 1;  // a binned measure's curvature is noise
-    refused(s.mem.ctx, p, DRR_ERR_UNSUPPORTED);
+    refused(s, p, DRR_ERR_UNSUPPORTED);
     for (int32_t optimizer : {0, 3}) {
         p = params(DRR_MEASURE_NCC);
         p.optimizer = optimizer;
-        refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+        refused(s, p, DRR_ERR_ARGUMENT);
     }
     for (int32_t levels : {0, DRR_MAX_REGISTER_LEVELS + 1}) {
         p = params(DRR_MEASURE_NCC);
         p.levels = levels;
-        refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+        refused(s, p, DRR_ERR_ARGUMENT);
     }
     p = params(DRR_MEASURE_NCC);
     p.max_seconds = 1.0;  // without a clock
-    refused(s.mem.ctx, p, DRR_ERR_ARGUMENT);
+    refused(s, p, DRR_ERR_ARGUMENT);
     p = params(DRR_MEASURE_NCC);
     p.method = DRR_METHOD_TRILINEAR;
-    refused(s.mem.ctx, p, DRR_ERR_UNSUPPORTED);
+    refused(s, p, DRR_ERR_UNSUPPORTED);
     p = params(DRR_MEASURE_NCC);
     p.method = DRR_METHOD_LIGHTFIELD;
-    refused(s.mem.ctx, p, DRR_ERR_UNSUPPORTED);
+    refused(s, p, DRR_ERR_UNSUPPORTED);
 
     Setup no_mi(1, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, 0);
-    refused(no_mi.mem.ctx, params(DRR_MEASURE_MUTUAL_INFORMATION), DRR_ERR_UNSUPPORTED);
+    refused(no_mi, params(DRR_MEASURE_MUTUAL_INFORMATION), DRR_ERR_UNSUPPORTED);
     Setup no_registration(1, DRR_FEATURE_SIDDON);
-    refused(no_registration.mem.ctx, params(DRR_MEASURE_NCC), DRR_ERR_UNSUPPORTED);
+    refused(no_registration, params(DRR_MEASURE_NCC), DRR_ERR_UNSUPPORTED);
 
     // Configurations: bins without registration, registration without a rendering method.
     drr_config cfg = make_config(1, 2, cols, rows, DRR_FEATURE_SIDDON);

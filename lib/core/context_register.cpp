@@ -80,6 +80,9 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
         for (std::size_t i = 0; i < pixels; ++i)
             if (!std::isfinite(p.radiographs[v][i])) return Status::not_finite;
     }
+    // The last refusal, before any work in the context's buffers: a failing call changes nothing.
+    const double started = p.clock ? p.clock(p.clock_user) : 0.0;
+    if (!std::isfinite(started)) return Status::not_finite;  // a clock that cannot tell the time
 
     SimilarityWorkspace ws;
     ws.band_sums = at<double>(layout_.band_sums);
@@ -141,8 +144,6 @@ Status Context::register_pose(const RegisterParams &p, const Pose &start, Regist
         if (cached) pair.b_gradients = level_gradients(v, l);
         return pair;
     };
-    const double started = p.clock ? p.clock(p.clock_user) : 0.0;
-    if (!std::isfinite(started)) return Status::not_finite;  // a clock that cannot tell the time
     RegisterResult result;
 
     // A radiograph without contrast (blank, saturated) matches every pose alike. A binned level
