@@ -393,6 +393,45 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
     p.method = DRR_METHOD_LIGHTFIELD;
     refused(s, p, DRR_ERR_UNSUPPORTED);
 
+    // NULLs: no context is out of order, any other NULL an argument.
+    const drr_register_params good = params(DRR_MEASURE_NCC);
+    refused_call(s.mem, nullptr, radiographs, &good, &identity, DRR_ERR_STATE, "NULL context");
+    refused_call(s.mem, s.mem.ctx, nullptr, &good, &identity, DRR_ERR_ARGUMENT, "NULL radiographs");
+    refused_call(s.mem, s.mem.ctx, radiographs, nullptr, &identity, DRR_ERR_ARGUMENT, "NULL params");
+    refused_call(s.mem, s.mem.ctx, radiographs, &good, nullptr, DRR_ERR_ARGUMENT, "NULL start");
+    expect_refused(s.mem, DRR_ERR_ARGUMENT, "NULL result",
+                   [&] { return drr_register(s.mem.ctx, radiographs, &good, &identity, nullptr); });
+    for (int v = 0; v < 2; ++v) {
+        CAPTURE(v);
+        const float *missing[2] = {radiographs[0], radiographs[1]};
+        missing[v] = nullptr;
+        refused_call(s.mem, s.mem.ctx, missing, &good, &identity, DRR_ERR_ARGUMENT, "NULL radiograph of a view in use");
+    }
+    // A view not in use needs none.
+    const float *first_only[2] = {radiographs[0], nullptr};
+    drr_register_params one_view = params(DRR_MEASURE_NCC, 1);
+    one_view.views = 1;
+    one_view.firmness = 0;
+    drr_register_result r;
+    CHECK(drr_register(s.mem.ctx, first_only, &one_view, &identity, &r) == DRR_OK);
+    CHECK(r.evaluations == 1);
+
+    // Out of order: no volume, a view in use never set, a light field without its slabs.
+    {
+        ContextMemory fresh(Setup::config(1, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, 32));
+        refused_call(fresh, fresh.ctx, radiographs, &good, &identity, DRR_ERR_STATE, "no volume");
+        REQUIRE(drr_set_volume(fresh.ctx, &s.volume, origin_point()) == DRR_OK);
+        refused_call(fresh, fresh.ctx, radiographs, &good, &identity, DRR_ERR_STATE, "no view");
+        drr_view view;
+        REQUIRE(drr_view_from_gantry(300.0, 450.0, -45.0, cols, rows, 2.5, &view) == DRR_OK);
+        REQUIRE(drr_set_view(fresh.ctx, 0, &view) == DRR_OK);
+        refused_call(fresh, fresh.ctx, radiographs, &good, &identity, DRR_ERR_STATE, "view 1 never set");
+    }
+    Setup lightfield(1, DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD | DRR_FEATURE_REGISTRATION);
+    p = params(DRR_MEASURE_NCC);
+    p.method = DRR_METHOD_LIGHTFIELD;
+    refused(lightfield, p, DRR_ERR_STATE);
+
     Setup no_mi(1, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, 0);
     refused(no_mi, params(DRR_MEASURE_MUTUAL_INFORMATION), DRR_ERR_UNSUPPORTED);
     Setup no_registration(1, DRR_FEATURE_SIDDON);

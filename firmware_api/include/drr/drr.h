@@ -471,9 +471,11 @@ typedef struct drr_register_params {
     int32_t method;                 /* in: DRR_METHOD_* the DRRs are rendered with (configured; light
                                        field needs each view's slab attached) */
     int32_t views;                  /* in: register views 0..views-1, 1..max_views */
-    const uint8_t *const *masks;    /* in: NULL, or per view NULL or cols*rows bytes (nonzero: the pixel
-                                       counts; gradient correlation counts a pixel only when its whole
-                                       3x3 Sobel stencil does); borrowed for the call */
+    const uint8_t *const *masks;    /* in: NULL, or per view NULL or cols*rows bytes of that view
+                                       (nonzero: the pixel counts; gradient correlation counts a pixel
+                                       only when its whole 3x3 Sobel stencil does); borrowed for the
+                                       call. The library cannot check a mask's length: a shorter one
+                                       is read past its end */
     drr_search_space search;        /* in: bounds of the pose, lo <= hi, finite */
     double initial_step[6];         /* in: first step per parameter (degrees, mm), >= final_step */
     double final_step[6];           /* in: done when every step is below this, > 0 */
@@ -528,17 +530,21 @@ typedef struct drr_register_result {
 } drr_register_result;
 
 /*
- * Registers the CT against `radiographs` (per view, cols*rows finite floats in the DRR's pixel
- * order, masked-out pixels included, else DRR_ERR_NOT_FINITE; borrowed for the call) starting
- * from `start`. The search bounds must be poses drr_render() takes (DRR_ERR_ARGUMENT); a clock
- * whose first reading is not finite is DRR_ERR_NOT_FINITE. Needs DRR_FEATURE_REGISTRATION and the method's
- * feature (DRR_ERR_UNSUPPORTED), mutual information needs histogram_bins; the volume and views
- * set (DRR_ERR_STATE). `out` is written on DRR_OK only; a degenerate input is DRR_OK with outcome
- * DRR_REGISTER_DEGENERATE. Cost: at most max_evaluations * views DRRs and as many similarity
- * evaluations (the firmness probes included; an evaluation on a level binned 2^l x 2^l renders
- * and compares 4^l times fewer pixels), plus per level and view one binning of the radiograph
- * (a Sobel pass too for gradient correlation) and one similarity that checks its contrast; no
- * allocation.
+ * Registers the CT against `radiographs` (per view v < params->views, non-NULL, else
+ * DRR_ERR_ARGUMENT: the cols*rows finite floats of view v in the DRR's pixel order, masked-out
+ * pixels included, else DRR_ERR_NOT_FINITE; borrowed for the call) starting from `start`. The
+ * arrays carry no length: each radiograph must hold cols*rows floats of its view, which the library
+ * cannot check (a shorter one is read past its end). radiographs, params, start and out must not be
+ * NULL (DRR_ERR_ARGUMENT); a NULL or uninitialised ctx is DRR_ERR_STATE. The search bounds must be
+ * poses drr_render() takes (DRR_ERR_ARGUMENT); a clock whose first reading is not finite is
+ * DRR_ERR_NOT_FINITE. Needs DRR_FEATURE_REGISTRATION and the method's feature
+ * (DRR_ERR_UNSUPPORTED), mutual information needs histogram_bins; the volume and views set, and
+ * with DRR_METHOD_LIGHTFIELD each view's slab attached (DRR_ERR_STATE). `out` is written on DRR_OK
+ * only; a degenerate input is DRR_OK with outcome DRR_REGISTER_DEGENERATE. Cost: at most
+ * max_evaluations * views DRRs and as many similarity evaluations (the firmness probes included; an
+ * evaluation on a level binned 2^l x 2^l renders and compares 4^l times fewer pixels), plus per
+ * level and view one binning of the radiograph (a Sobel pass too for gradient correlation) and one
+ * similarity that checks its contrast; no allocation.
  */
 DRR_NODISCARD drr_status drr_register(drr_context *ctx, const float *const radiographs[],
                                       const drr_register_params *params, const drr_pose *start,
