@@ -173,6 +173,8 @@ TEST_CASE("Slab header: drr_slab_read_header gives back what drr_slab_write_head
         };
         std::vector<unsigned char> header(slab.blob.data(), slab.blob.data() + DRR_SLAB_HEADER_BYTES);
         refused(header.data(), DRR_SLAB_HEADER_BYTES - 1, DRR_ERR_TRUNCATED, "short");
+        refused(nullptr, DRR_SLAB_HEADER_BYTES, DRR_ERR_ARGUMENT, "NULL slab");
+        CHECK(drr_slab_read_header(header.data(), header.size(), nullptr) == DRR_ERR_ARGUMENT);
         std::vector<unsigned char> bad = header;
         bad[0] ^= 0x01;
         refused(bad.data(), bad.size(), DRR_ERR_FORMAT, "magic");
@@ -198,6 +200,8 @@ TEST_CASE("Slab header: drr_slab_read_header gives back what drr_slab_write_head
         bad.normal[0] += 0.5;  // not unit
         CHECK(drr_slab_write_header(&bad, out.data(), out.size()) == DRR_ERR_FORMAT);
         CHECK(drr_slab_write_header(&info, out.data(), out.size() - 1) == DRR_ERR_MEMORY);
+        CHECK(drr_slab_write_header(nullptr, out.data(), out.size()) == DRR_ERR_ARGUMENT);
+        CHECK(drr_slab_write_header(&info, nullptr, out.size()) == DRR_ERR_ARGUMENT);
         CHECK(out == before);
     }
 }
@@ -423,6 +427,9 @@ TEST_CASE("Slice building: refusals leave the slice alone") {
     CHECK(drr_slab_render_slice(scene.ctx(), &info, 0, -1, slice.data(), slice.size()) == DRR_ERR_ARGUMENT);
     CHECK(drr_slab_render_slice(scene.ctx(), &info, 0, 0, slice.data(), slice.size() - 1) == DRR_ERR_MEMORY);
     CHECK(drr_slab_render_slice(scene.ctx(), &info, 0, 0, nullptr, slice.size()) == DRR_ERR_ARGUMENT);
+    expect_refused(scene.mem, DRR_ERR_ARGUMENT, "NULL info",
+                   [&] { return drr_slab_render_slice(scene.ctx(), nullptr, 0, 0, slice.data(), slice.size()); });
+    CHECK(drr_ct_fingerprint(scene.ctx(), nullptr) == DRR_ERR_ARGUMENT);
     Setup other;
     other.other_ct = true;
     Scene other_ct(other);

@@ -134,18 +134,31 @@ TEST_CASE("Light-field calls out of order or outside the configuration") {
     }
     SUBCASE("slabs need a volume and the view") {
         drr_config cfg = make_config(1, 2, max_side, max_side, lightfield_features);
+        cfg.slab_buffer_bytes = blob.size();  // so that a load is refused for its order alone
         ContextMemory fresh(cfg);
         drr_slab_info info;
         uint64_t fingerprint = 0;
+        std::vector<float> slice(slice_samples(slab.info), sentinel);
         CHECK(drr_attach_slab(fresh.ctx, 0, blob.data(), blob.size()) == DRR_ERR_STATE);
         CHECK(drr_ct_fingerprint(fresh.ctx, &fingerprint) == DRR_ERR_STATE);
         CHECK(drr_slab_plan(fresh.ctx, 0, &search_space, focal_mm, image_mm, DRR_SLAB_F32, &info) == DRR_ERR_STATE);
+        expect_refused(fresh, DRR_ERR_STATE, "load before a volume",
+                       [&] { return drr_slab_load_begin(fresh.ctx, 0, blob.size()); });
+        expect_refused(fresh, DRR_ERR_STATE, "slice before a volume", [&] {
+            return drr_slab_render_slice(fresh.ctx, &slab.info, 0, 0, slice.data(), slice.size());
+        });
+        CHECK(std::all_of(slice.begin(), slice.end(), [](float x) { return x == sentinel; }));
         REQUIRE(drr_set_volume(fresh.ctx, &scene.volume, scene.setup.isocenter) == DRR_OK);
         CHECK(drr_attach_slab(fresh.ctx, 0, blob.data(), blob.size()) == DRR_ERR_STATE);
         CHECK(drr_slab_plan(fresh.ctx, 0, &search_space, focal_mm, image_mm, DRR_SLAB_F32, &info) == DRR_ERR_STATE);
+        expect_refused(fresh, DRR_ERR_STATE, "load before the view",
+                       [&] { return drr_slab_load_begin(fresh.ctx, 0, blob.size()); });
         REQUIRE(drr_set_view(fresh.ctx, 1, &scene.view) == DRR_OK);
         CHECK(drr_attach_slab(fresh.ctx, 0, blob.data(), blob.size()) == DRR_ERR_STATE);
+        expect_refused(fresh, DRR_ERR_STATE, "load of view 0, only view 1 set",
+                       [&] { return drr_slab_load_begin(fresh.ctx, 0, blob.size()); });
         CHECK(drr_attach_slab(fresh.ctx, 1, blob.data(), blob.size()) == DRR_OK);
+        CHECK(drr_slab_load_begin(fresh.ctx, 1, blob.size()) == DRR_OK);
     }
     SUBCASE("loading needs a slab buffer in the configuration") {
         CHECK(drr_slab_load_begin(scene.ctx(), 0, blob.size()) == DRR_ERR_UNSUPPORTED);
