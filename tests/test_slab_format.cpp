@@ -35,6 +35,14 @@ void expect_attach_refused(Scene &scene, const Blob &blob, drr_status expected, 
     expect_attach_refused(scene, blob.data(), blob.size(), expected, pose, image, what);
 }
 
+// The blob followed by `extra` zero bytes that are not part of it.
+Blob with_zeros_after(const Blob &blob, std::size_t extra) {
+    Blob out(blob.size() + extra);
+    std::memcpy(out.data(), blob.data(), blob.size());
+    std::memset(out.data() + blob.size(), 0, extra);
+    return out;
+}
+
 // The slab of a scene that differs from the default one in `change`.
 template <typename Change>
 Slab slab_of_other_scene(Change change) {
@@ -300,9 +308,7 @@ TEST_CASE("Attach: each bad slab has its own status, and the slab attached befor
                           "header alone");
     // A blob is exactly header + payload: bytes past the payload are not a slab (a caller passing
     // its allocation's rounded size, or two slabs back to back).
-    Blob longer(blob.size() + DRR_SLAB_ALIGNMENT);
-    std::memcpy(longer.data(), blob.data(), blob.size());
-    std::memset(longer.data() + blob.size(), 0, DRR_SLAB_ALIGNMENT);
+    const Blob longer = with_zeros_after(blob, DRR_SLAB_ALIGNMENT);
     for (std::size_t extra : {std::size_t(1), std::size_t(DRR_SLAB_ALIGNMENT)}) {
         CAPTURE(extra);
         expect_attach_refused(scene, longer.data(), blob.size() + extra, DRR_ERR_FORMAT, pose, image,
@@ -395,9 +401,7 @@ TEST_CASE("Chunked load: the bytes announced are the slab's length, neither fewe
     Setup setup;
     setup.slab_buffer_bytes = blob.size() + DRR_SLAB_ALIGNMENT;
     Scene loader(setup);
-    Blob longer(blob.size() + DRR_SLAB_ALIGNMENT);
-    std::memcpy(longer.data(), blob.data(), blob.size());
-    std::memset(longer.data() + blob.size(), 0, DRR_SLAB_ALIGNMENT);
+    const Blob longer = with_zeros_after(blob, DRR_SLAB_ALIGNMENT);
     // Every announced byte arrives; the end refuses, changes nothing, and the view has no slab.
     const auto refused_load = [&](std::size_t bytes, drr_status expected, const char *what) {
         REQUIRE(drr_slab_load_begin(loader.ctx(), 0, bytes) == DRR_OK);
