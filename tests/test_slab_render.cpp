@@ -144,9 +144,8 @@ TEST_CASE("Light-field calls out of order or outside the configuration") {
         CHECK(drr_slab_plan(fresh.ctx, 0, &search_space, focal_mm, image_mm, DRR_SLAB_F32, &info) == DRR_ERR_STATE);
         expect_refused(fresh, DRR_ERR_STATE, "load before a volume",
                        [&] { return drr_slab_load_begin(fresh.ctx, 0, blob.size()); });
-        expect_refused(fresh, DRR_ERR_STATE, "slice before a volume", [&] {
-            return drr_slab_render_slice(fresh.ctx, &slab.info, 0, 0, slice.data(), slice.size());
-        });
+        expect_refused(fresh, DRR_ERR_STATE, "slice before a volume",
+                       [&] { return drr_slab_render_slice(fresh.ctx, &slab.info, 0, 0, slice.data(), slice.size()); });
         CHECK(std::all_of(slice.begin(), slice.end(), [](float x) { return x == sentinel; }));
         REQUIRE(drr_set_volume(fresh.ctx, &scene.volume, scene.setup.isocenter) == DRR_OK);
         CHECK(drr_attach_slab(fresh.ctx, 0, blob.data(), blob.size()) == DRR_ERR_STATE);
