@@ -330,8 +330,8 @@ TEST_CASE("Attach: each bad slab has its own status, and the slab attached befor
         CAPTURE(at);
         expect_attach_refused(scene, with_byte_flipped(blob, at), DRR_ERR_CHECKSUM, pose, image, "header byte");
     }
-    for (std::size_t at : {std::size_t(DRR_SLAB_HEADER_BYTES), DRR_SLAB_HEADER_BYTES + good.info.payload_bytes / 2,
-                           blob.size() - 1}) {
+    for (std::size_t at : {std::size_t(DRR_SLAB_HEADER_BYTES),
+                           std::size_t(DRR_SLAB_HEADER_BYTES + good.info.payload_bytes / 2), blob.size() - 1}) {
         CAPTURE(at);
         expect_attach_refused(scene, with_byte_flipped(blob, at), DRR_ERR_CHECKSUM, pose, image, "payload byte");
     }
