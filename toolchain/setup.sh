@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages the build, the tests and the tools need. Safe to run again.
-# Usage: toolchain/setup.sh [--with-plastimatch]
+# Usage: toolchain/setup.sh [--with-plastimatch] [--cross TRIPLE]...
+#   --cross TRIPLE: Debian's cross g++ for TRIPLE (aarch64-linux-gnu, arm-linux-gnueabihf) and
+#   qemu-user, which runs the cross-built tests
 set -euo pipefail
 
 packages=(
@@ -11,9 +13,14 @@ packages=(
   libtiff-dev libpng-dev zlib1g-dev libcli11-dev # host_tools/
   nlohmann-json3-dev                             # host_tools/: scene files
 )
-if [[ "${1:-}" == "--with-plastimatch" ]]; then
-  packages+=(plastimatch)                        # the peer drr-bench compares against
-fi
+while (($# > 0)); do
+  case "$1" in
+    --with-plastimatch) packages+=(plastimatch) ;;            # the peer drr-bench compares against
+    --cross) packages+=("g++-$2" qemu-user); shift ;;         # toolchain/cross.sh
+    *) echo "setup: unknown option $1" >&2; exit 2 ;;
+  esac
+  shift
+done
 
 missing=()
 for p in "${packages[@]}"; do

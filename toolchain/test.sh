@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the tests need, builds with g++ and with clang (warnings are errors) and runs
-# the whole test suite with both, then once more under ASan + UBSan (clang; toolchain/sanitize.sh).
+# the whole test suite with both, then once more under ASan + UBSan (clang; toolchain/sanitize.sh),
+# then cross-builds the firmware for 64-bit and 32-bit Arm and runs its tests under qemu-user
+# (toolchain/cross.sh).
 # Usage: toolchain/test.sh
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -16,3 +18,9 @@ ctest --test-dir "$root/build-clang" --output-on-failure --timeout 600
 
 echo "== clang, AddressSanitizer + UndefinedBehaviorSanitizer: build and test"
 "$root/toolchain/sanitize.sh" "$root/build-asan"
+
+echo "== aarch64 (Debian's cross g++): firmware build, tests under qemu-aarch64"
+"$root/toolchain/cross.sh" aarch64-linux-gnu "$root/build-aarch64"
+
+echo "== 32-bit Arm, hard float (Debian's cross g++): firmware build, tests under qemu-arm"
+"$root/toolchain/cross.sh" arm-linux-gnueabihf "$root/build-armhf"
