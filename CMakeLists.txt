@@ -12,6 +12,8 @@ project(drr VERSION ${drr_version_MAJOR}.${drr_version_MINOR}.${drr_version_PATC
 option(DRR_BUILD_HOST_TOOLS "Build the host tools (need libtiff, libpng, zlib, CLI11)" ON)
 option(DRR_BUILD_TESTS "Build the test suite" ON)
 
+include(GNUInstallDirs)
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

@@ -1,6 +1,7 @@
 # The core: no I/O, no allocation after init, no exceptions (built without them, so none can
-# leave it). Depends on Eigen and OpenMP alone.
-add_library(drr_core STATIC
+# leave it). Depends on Eigen and OpenMP alone. An object library: its objects go into the one
+# archive the controller links (libdrr.a, firmware_api/), and the core's own tests link them too.
+add_library(drr_core OBJECT
   core/binning.cpp
   core/checksum.cpp
   core/context.cpp

@@ -2,7 +2,8 @@
 # Installs what the tests need, builds with g++ and with clang (warnings are errors) and runs
 # the whole test suite with both, then once more under ASan + UBSan (clang; toolchain/sanitize.sh),
 # then cross-builds the firmware for 64-bit and 32-bit Arm and runs its tests under qemu-user
-# (toolchain/cross.sh).
+# (toolchain/cross.sh), and last installs the package and builds the example controller against
+# it (toolchain/package.sh).
 # Usage: toolchain/test.sh
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -24,3 +25,6 @@ echo "== aarch64 (Debian's cross g++): firmware build, tests under qemu-aarch64"
 
 echo "== 32-bit Arm, hard float (Debian's cross g++): firmware build, tests under qemu-arm"
 "$root/toolchain/cross.sh" arm-linux-gnueabihf "$root/build-armhf"
+
+echo "== the installed package: the example controller through find_package(drr) and pkg-config"
+"$root/toolchain/package.sh" "$root/build-package"
