@@ -19,21 +19,77 @@ using namespace drr::test;
 
 namespace {
 
-// A uniform volume of mu over its whole grid, and its box in mm.
+// A uniform volume of mu over its whole grid, and its box in mm; and a patterned copy of the
+// same grid (mu times 1.0 to 2.0 in a pattern of period 11), where the integral tells which
+// voxels the walk visited, not only how far it went.
 struct Uniform {
-    std::vector<float> voxels;
-    VoxelGrid grid;
+    std::array<int, 3> dims;
+    std::array<double, 3> spacing, origin;
+    std::vector<float> voxels, pattern;
+    VoxelGrid grid, patterned;
     double lo[3], hi[3];
-    Uniform(std::array<int, 3> dims, std::array<double, 3> spacing, std::array<double, 3> origin, float mu)
-        : voxels(box_voxels<float>(dims, {0, 0, 0}, {dims[0] - 1, dims[1] - 1, dims[2] - 1}, mu, mu)) {
+    Uniform(std::array<int, 3> dims_, std::array<double, 3> spacing_, std::array<double, 3> origin_, float mu)
+        : dims(dims_),
+          spacing(spacing_),
+          origin(origin_),
+          voxels(box_voxels<float>(dims, {0, 0, 0}, {dims[0] - 1, dims[1] - 1, dims[2] - 1}, mu, mu)),
+          pattern(voxels.size()) {
         grid = grid_of(describe(dims, spacing, origin, VoxelType::f32_mu, voxels.data()));
         box_extent(grid, {0, 0, 0}, {dims[0] - 1, dims[1] - 1, dims[2] - 1}, lo, hi);
+        for (int k = 0; k < dims[2]; ++k)
+            for (int j = 0; j < dims[1]; ++j)
+                for (int i = 0; i < dims[0]; ++i)
+                    pattern[index(i, j, k)] = mu * (1.0f + float((3 * i + 5 * j + 7 * k) % 11) / 10.0f);
+        patterned = grid_of(describe(dims, spacing, origin, VoxelType::f32_mu, pattern.data()));
     }
+    std::size_t index(int i, int j, int k) const { return (std::size_t(k) * dims[1] + j) * dims[0] + i; }
     double integral(const double p0[3], const double p1[3]) const {
         return siddon_line_integral(grid, grid.whole(), p0, p1);
     }
     double expected(const double p0[3], const double p1[3]) const {
         return double(voxels[0]) * chord_length(p0, p1, lo, hi);
+    }
+    // The patterned volume's integral by an independent walk in double: every plane crossing
+    // inside the box, sorted; each segment takes the voxel of its midpoint. A midpoint on a
+    // voxel face (a ray along a face) belongs to both sides: bit a of `ties` picks the upper
+    // voxel along axis a, so the 8 values of `ties` give every reading the walk may make.
+    double reference_walk(const double p0[3], const double p1[3], int ties) const {
+        const double len = std::sqrt((p1[0] - p0[0]) * (p1[0] - p0[0]) + (p1[1] - p0[1]) * (p1[1] - p0[1]) +
+                                     (p1[2] - p0[2]) * (p1[2] - p0[2]));
+        const double chord = chord_length(p0, p1, lo, hi);
+        if (chord <= 0.0) return 0.0;
+        double t0 = 0.0, t1 = 1.0;  // the part of [0, 1] inside the box
+        for (int a = 0; a < 3; ++a) {
+            const double d = p1[a] - p0[a];
+            if (d == 0.0) continue;
+            double ta = (lo[a] - p0[a]) / d, tb = (hi[a] - p0[a]) / d;
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+        }
+        std::vector<double> cuts = {t0, t1};
+        for (int a = 0; a < 3; ++a) {
+            const double d = p1[a] - p0[a];
+            if (d == 0.0) continue;
+            for (int plane = 0; plane <= dims[a]; ++plane) {
+                const double t = (origin[a] + (plane - 0.5) * spacing[a] - p0[a]) / d;
+                if (t > t0 && t < t1) cuts.push_back(t);
+            }
+        }
+        std::sort(cuts.begin(), cuts.end());
+        double sum = 0.0;
+        for (std::size_t c = 1; c < cuts.size(); ++c) {
+            const double tm = 0.5 * (cuts[c - 1] + cuts[c]);
+            int idx[3];
+            for (int a = 0; a < 3; ++a) {
+                const double u = (p0[a] + tm * (p1[a] - p0[a]) - origin[a]) / spacing[a] + 0.5;
+                const double nearest = std::round(u);
+                idx[a] = std::abs(u - nearest) < 1e-9 ? int(nearest) - ((ties >> a) & 1 ? 0 : 1) : int(std::floor(u));
+                idx[a] = std::clamp(idx[a], 0, dims[a] - 1);
+            }
+            sum += double(pattern[index(idx[0], idx[1], idx[2])]) * (cuts[c] - cuts[c - 1]) * len;
+        }
+        return sum;
     }
 };
 
@@ -45,8 +101,11 @@ double length(const double p0[3], const double p1[3]) {
 // The worst errors of one test case's chords, relative to mu times the ray's length; printed
 // when the case ends (the figures docs/robustness.md quotes).
 struct Worst {
-    double siddon = 0.0, trilinear = 0.0;
-    ~Worst() { MESSAGE("worst relative error: Siddon ", siddon, ", trilinear ", trilinear); }
+    double siddon = 0.0, trilinear = 0.0, patterned = 0.0;
+    ~Worst() {
+        MESSAGE("worst relative error: Siddon ", siddon, ", trilinear ", trilinear, "; Siddon, patterned volume ",
+                patterned);
+    }
 };
 
 // The walk places crossings to 1e-9 of the ray's length (its fixed-point lattice; measured 7e-13
@@ -62,6 +121,14 @@ void check_chord(const Uniform &u, const double p0[3], const double p1[3], Worst
     CHECK(std::abs(sampled - want) <= 1e-12 * scale + 1e-300);
     worst.siddon = std::max(worst.siddon, std::abs(got - want) / scale);
     worst.trilinear = std::max(worst.trilinear, std::abs(sampled - want) / scale);
+    // The patterned volume: the same bound (its mu is at most twice the uniform one's) against
+    // the closest of the independent walk's readings.
+    const double walked = siddon_line_integral(u.patterned, u.patterned.whole(), p0, p1);
+    CHECK(std::isfinite(walked));
+    double closest = std::numeric_limits<double>::infinity();
+    for (int ties = 0; ties < 8; ++ties) closest = std::min(closest, std::abs(walked - u.reference_walk(p0, p1, ties)));
+    CHECK(closest <= 2e-9 * scale + 1e-300);
+    worst.patterned = std::max(worst.patterned, closest / scale);
 }
 
 }  // namespace
