@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/raycast.hpp"
@@ -101,10 +103,12 @@ double length(const double p0[3], const double p1[3]) {
 // The worst errors of one test case's chords, relative to mu times the ray's length; printed
 // when the case ends (the figures docs/robustness.md quotes).
 struct Worst {
+    std::string what;
     double siddon = 0.0, trilinear = 0.0, patterned = 0.0;
+    explicit Worst(std::string what_) : what(std::move(what_)) {}
     ~Worst() {
-        MESSAGE("worst relative error: Siddon ", siddon, ", trilinear ", trilinear, "; Siddon, patterned volume ",
-                patterned);
+        MESSAGE(what, ": worst relative error: Siddon ", siddon, ", trilinear ", trilinear,
+                "; Siddon, patterned volume ", patterned);
     }
 };
 
@@ -134,7 +138,7 @@ void check_chord(const Uniform &u, const double p0[3], const double p1[3], Worst
 }  // namespace
 
 TEST_CASE("Stiff: rays along one or two axes (zero direction components), inside and on the voxel faces") {
-    Worst worst;
+    Worst worst("zero direction components");
     const Uniform u({7, 5, 9}, {1.25, 0.5, 2.0}, {-3.0, 1.0, -8.0}, 0.02f);
     // Along x only; along x and y with z fixed; the fixed coordinates inside voxels, on a face
     // between two voxels, on a voxel edge (two faces at once).
@@ -152,7 +156,7 @@ TEST_CASE("Stiff: rays along one or two axes (zero direction components), inside
 }
 
 TEST_CASE("Stiff: rays through voxel corners, and a face between voxels of different mu") {
-    Worst worst;
+    Worst worst("corner diagonal");
     const Uniform u({6, 6, 6}, {1, 1, 1}, {0, 0, 0}, 0.05f);
     // The main diagonal of the grid passes through every voxel corner on it.
     const double a[3] = {-10.5, -10.5, -10.5}, b[3] = {15.5, 15.5, 15.5};
@@ -164,17 +168,20 @@ TEST_CASE("Stiff: rays through voxel corners, and a face between voxels of diffe
     const VoxelGrid g = grid_of(describe(dims, {1, 1, 1}, {0, 0, 0}, VoxelType::f32_mu, halves.data()));
     const double p[3] = {2.5, -4.0, 2.2}, q[3] = {2.5, 9.0, 2.2};
     const double got = siddon_line_integral(g, g.whole(), p, q);
-    CHECK((got == doctest::Approx(1.0 * 6.0) || got == doctest::Approx(3.0 * 6.0)));
+    const double off = std::min(std::abs(got - 1.0 * 6.0), std::abs(got - 3.0 * 6.0)) / 6.0;
+    MESSAGE("a face between mu 1 and 3: ", got, ", off the nearer side's value by ", off, " of mu times the length");
+    CHECK(off < 1e-9);
 }
 
 TEST_CASE("Stiff: rays tangent to the volume, and rays that miss it by one ulp, give zero or the chord") {
-    Worst worst;
+    Worst worst("one ulp inside");
     const Uniform u({4, 4, 4}, {2, 2, 2}, {0, 0, 0}, 0.1f);  // box [-1, 7]^3
     // Along the box's top face: the chord lies in the boundary, a set of zero volume. Either
     // answer is right; it must be one of them, finite.
     const double a[3] = {-5.0, 7.0, 3.0}, b[3] = {12.0, 7.0, 3.0};
     const double tangent = u.integral(a, b);
-    CHECK((tangent == 0.0 || tangent == doctest::Approx(0.1 * 8.0)));
+    MESSAGE("along the box's face: ", tangent, " (0 or the chord's ", 0.1 * 8.0, ")");
+    CHECK((tangent == 0.0 || std::abs(tangent - 0.1 * 8.0) < 1e-9 * 0.1 * 17.0));
     // One ulp above the face: outside, exactly zero.
     const double above = std::nextafter(7.0, 8.0);
     const double c[3] = {-5.0, above, 3.0}, d[3] = {12.0, above, 3.0};
@@ -189,7 +196,7 @@ TEST_CASE("Stiff: rays tangent to the volume, and rays that miss it by one ulp, 
 }
 
 TEST_CASE("Stiff: rays that start, end, or start and end inside the volume integrate only their own part") {
-    Worst worst;
+    Worst worst("start or end inside");
     const Uniform u({10, 12, 8}, {2, 1.5, 3}, {-9, -8, -10}, 0.07f);  // box [-10, 10] x [-8.75, 8.75] x [-11.5, 11.5]
     const double inside[3] = {1.3, -2.1, 0.4}, also_inside[3] = {-7.2, 6.6, -9.9}, outside[3] = {40.0, -30.0, 25.0};
     check_chord(u, inside, outside, worst);      // starts inside (a source in the CT)
@@ -202,33 +209,33 @@ TEST_CASE("Stiff: rays that start, end, or start and end inside the volume integ
 }
 
 TEST_CASE("Stiff: volumes of 1 x 1 x N, N x N x 1 and a single voxel") {
-    Worst worst;
     const Uniform line({1, 1, 40}, {1, 1, 1}, {0, 0, 0}, 0.03f), sheet({30, 30, 1}, {1, 1, 1}, {0, 0, 0}, 0.03f),
         voxel({1, 1, 1}, {3, 3, 3}, {0, 0, 0}, 0.03f);
     const double along[2][3] = {{0.1, -0.2, -5.0}, {-0.1, 0.3, 50.0}};
-    check_chord(line, along[0], along[1], worst);
+    Worst line_worst("1 x 1 x 40"), sheet_worst("30 x 30 x 1"), voxel_worst("one voxel");
+    check_chord(line, along[0], along[1], line_worst);
     const double across[2][3] = {{-5.0, 0.2, 10.0}, {5.0, -0.1, 10.3}};
-    check_chord(line, across[0], across[1], worst);
+    check_chord(line, across[0], across[1], line_worst);
     const double through[2][3] = {{3.3, 4.4, -10.0}, {20.1, 17.2, 10.0}};
-    check_chord(sheet, through[0], through[1], worst);
+    check_chord(sheet, through[0], through[1], sheet_worst);
     const double in_plane[2][3] = {{-5.0, 7.3, 0.2}, {40.0, 12.1, -0.3}};
-    check_chord(sheet, in_plane[0], in_plane[1], worst);
+    check_chord(sheet, in_plane[0], in_plane[1], sheet_worst);
     const double corner_to_corner[2][3] = {{-1.5, -1.5, -1.5}, {1.5, 1.5, 1.5}};
-    check_chord(voxel, corner_to_corner[0], corner_to_corner[1], worst);
+    check_chord(voxel, corner_to_corner[0], corner_to_corner[1], voxel_worst);
     const double oblique[2][3] = {{-4.0, 0.3, -0.7}, {4.0, -0.9, 1.1}};
-    check_chord(voxel, oblique[0], oblique[1], worst);
+    check_chord(voxel, oblique[0], oblique[1], voxel_worst);
 }
 
 TEST_CASE("Stiff: extreme anisotropy (0.1 x 0.1 x 10 mm), tiny (1e-3 mm) and huge (1e3 mm) spacing") {
-    Worst worst;
     const Uniform thin({64, 64, 6}, {0.1, 0.1, 10.0}, {0, 0, 0}, 0.02f),
         tiny({50, 40, 30}, {1e-3, 1e-3, 1e-3}, {0, 0, 0}, 50.0f), huge({20, 20, 20}, {1e3, 1e3, 1e3}, {0, 0, 0}, 1e-5f);
     const double a[2][3] = {{-1.0, 0.37, -20.0}, {7.3, 5.9, 70.0}};
-    check_chord(thin, a[0], a[1], worst);
+    Worst thin_worst("0.1 x 0.1 x 10 mm"), tiny_worst("1e-3 mm"), huge_worst("1e3 mm");
+    check_chord(thin, a[0], a[1], thin_worst);
     const double b[2][3] = {{-0.01, 0.013, 0.011}, {0.06, 0.027, 0.004}};
-    check_chord(tiny, b[0], b[1], worst);
+    check_chord(tiny, b[0], b[1], tiny_worst);
     const double c[2][3] = {{-5e3, 3.3e3, 1.7e3}, {2.4e4, 9.1e3, 1.5e4}};
-    check_chord(huge, c[0], c[1], worst);
+    check_chord(huge, c[0], c[1], huge_worst);
 }
 
 TEST_CASE("Stiff: HU at -32768 and 32767, an all-zero volume and denormal mu") {
