@@ -56,6 +56,25 @@ inline std::vector<int16_t> textured_phantom(int n) {
     return v;
 }
 
+// Another patient on the same grid, unlike textured_phantom in every part: a flat box of a trunk
+// (soft tissue with its own texture), a bone column along y behind its centre, one lung-like box
+// in front and off to one side, a bone plate across the top.
+inline std::vector<int16_t> box_patient(int n) {
+    std::vector<int16_t> v(static_cast<std::size_t>(n) * n * n, -1000);
+    const auto fill = [&](int i0, int i1, int j0, int j1, int k0, int k1, int hu) {
+        for (int k = k0; k < k1; ++k)
+            for (int j = j0; j < j1; ++j)
+                for (int i = i0; i < i1; ++i)
+                    v[(static_cast<std::size_t>(k) * n + j) * n + i] =
+                        int16_t(hu < 0 ? hu : hu + (i * 5 + j * 3 + k * 11) % 45);
+    };
+    fill(n / 8, n - n / 8, n / 6, n - n / 6, n / 4, n - n / 4, 20);            // trunk
+    fill(n / 2 + 1, n / 2 + 4, n / 6, n - n / 6, n / 4 + 1, n / 4 + 5, 1100);  // column
+    fill(n / 5, n / 2 - 2, n / 3, n - n / 4, n / 2, n - n / 4 - 1, -700);      // lung
+    fill(n / 8, n - n / 8, n / 6, n / 6 + 2, n / 4, n - n / 4, 700);           // plate
+    return v;
+}
+
 // Runs a call that must fail with `expected`, and checks that the context memory is byte for byte
 // unchanged.
 template <typename Call>

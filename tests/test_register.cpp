@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "api_support.hpp"
@@ -19,12 +21,13 @@ constexpr double spacing = 2.0;
 
 // Two oblique views (gantry -45 and +45 degrees) of a textured phantom, with registration.
 struct Setup {
-    std::vector<int16_t> voxels = textured_phantom(n);
+    std::vector<int16_t> voxels;
     drr_volume volume = describe_volume(n, spacing, DRR_VOXEL_I16_HU, voxels.data());
     ContextMemory mem;
 
-    explicit Setup(int threads = 1, uint32_t features = DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, int bins = 32)
-        : mem(config(threads, features, bins)) {
+    explicit Setup(int threads = 1, uint32_t features = DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, int bins = 32,
+                   std::vector<int16_t> ct = textured_phantom(n))
+        : voxels(std::move(ct)), mem(config(threads, features, bins)) {
         REQUIRE(drr_set_volume(mem.ctx, &volume, origin_point()) == DRR_OK);
         for (int v = 0; v < 2; ++v) {
             drr_view view;
@@ -73,6 +76,29 @@ double pose_error(const drr_pose &a, const drr_pose &b, int k) {
     const double x[6] = {a.rx_deg, a.ry_deg, a.rz_deg, a.tx_mm, a.ty_mm, a.tz_mm};
     const double y[6] = {b.rx_deg, b.ry_deg, b.rz_deg, b.tx_mm, b.ty_mm, b.tz_mm};
     return std::abs(x[k] - y[k]);
+}
+
+// The largest error over the parameters not in `skip` (bit k: parameter k).
+double worst_error(const drr_pose &a, const drr_pose &b, uint32_t skip = 0) {
+    double worst = 0.0;
+    for (int k = 0; k < 6; ++k)
+        if (!(skip & (1u << k))) worst = std::max(worst, pose_error(a, b, k));
+    return worst;
+}
+
+// The corner of the search space with every parameter at its low (or high) bound.
+drr_pose corner_of(const drr_search_space &search, bool high) {
+    drr_pose corner;
+    double *c = &corner.rx_deg;
+    for (int k = 0; k < 6; ++k) c[k] = high ? search.hi[k] : search.lo[k];
+    return corner;
+}
+
+// The figures a report quotes: outcome, evaluations, similarity, error from `expected`.
+void report(const std::string &what, const drr_register_result &r, const drr_pose &expected) {
+    MESSAGE(what, ": outcome ", r.outcome, ", evaluations ", r.evaluations, ", similarity ", r.similarity,
+            ", pose error ", worst_error(r.pose, expected), ", at_bound ", r.at_bound, ", probed ", r.probed, ", weak ",
+            r.weak, ", weakest firmness ", r.weakest_firmness);
 }
 
 drr_register_result run(Setup &s, const std::vector<std::vector<float>> &images, const drr_register_params &p,
@@ -143,9 +169,7 @@ TEST_CASE("Registration with masks, coarse to fine: the masked-out pixels do not
         // Without the masks the block pulls the pose away.
         p.masks = nullptr;
         const drr_register_result unmasked = run(s, images, p);
-        double worst = 0.0;
-        for (int k = 0; k < 6; ++k) worst = std::max(worst, pose_error(unmasked.pose, truth, k));
-        CHECK(worst > 0.15);
+        CHECK(worst_error(unmasked.pose, truth) > 0.15);
     }
 }
 
@@ -254,16 +278,34 @@ TEST_CASE("Registration: a pose beyond the search space ends on its bound and sa
     CHECK(r.pose.tx_mm == 4.0);
 }
 
-TEST_CASE("Registration: a blank radiograph is degenerate and leaves the pose where it started") {
+TEST_CASE("Registration under bad conditions: a blank or a constant radiograph is degenerate, at no cost") {
     Setup s;
-    std::vector<std::vector<float>> images = s.radiographs(truth);
-    std::fill(images[1].begin(), images[1].end(), 0.25f);
-    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
-        const drr_register_result r = run(s, images, params(measure), truth);
-        CHECK(r.outcome == DRR_REGISTER_DEGENERATE);
-        CHECK(std::memcmp(&r.pose, &truth, sizeof truth) == 0);
-        CHECK(r.evaluations == 0);
-    }
+    const std::vector<std::vector<float>> clean = s.radiographs(truth);
+    // drr.h: a radiograph without contrast is DRR_OK with outcome DRR_REGISTER_DEGENERATE, the
+    // pose the start pose and no level planned; the contrast check runs before any evaluation.
+    for (float level : {0.0f, 0.25f})
+        for (int flat_views : {1, 2})
+            for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION})
+                for (int32_t levels : {1, 2}) {
+                    CAPTURE(level);
+                    CAPTURE(flat_views);
+                    CAPTURE(measure);
+                    CAPTURE(levels);
+                    std::vector<std::vector<float>> images = clean;
+                    for (int v = 2 - flat_views; v < 2; ++v) std::fill(images[v].begin(), images[v].end(), level);
+                    drr_register_params p = params(measure);
+                    p.levels = levels;
+                    const drr_register_result r = run(s, images, p, truth);
+                    CHECK(r.outcome == DRR_REGISTER_DEGENERATE);
+                    CHECK(std::memcmp(&r.pose, &truth, sizeof truth) == 0);
+                    CHECK(r.evaluations == 0);
+                    CHECK(r.coarse_evaluations == 0);
+                    CHECK(r.drrs == 0);
+                    CHECK(r.levels == 0);
+                    CHECK(r.at_bound == 0u);
+                    CHECK(r.probed == 0);
+                    if (flat_views == 2 && levels == 2) report(level == 0.0f ? "blank" : "constant", r, truth);
+                }
 }
 
 TEST_CASE("Registration: the same pose and similarity, bit for bit, for 1 and 3 threads") {
@@ -512,42 +554,139 @@ TEST_CASE("Registration says which parameters the views hold weakly: with one vi
     CHECK(quick.evaluations == both.evaluations - DRR_FIRMNESS_EVALUATIONS);
 }
 
-TEST_CASE("Registration under bad conditions: saturation, another CT, a start on a bound; always within budget") {
+TEST_CASE("Registration under bad conditions: saturated pixels still converge, near the truth") {
     Setup s;
     const std::vector<std::vector<float>> clean = s.radiographs(truth);
-    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION})
+    // A detector saturated over its brightest third: the lowest third of the line integrals (the
+    // air around the body and its thin rim) clipped to one value. The body inside keeps its
+    // contrast, so no level is degenerate and the cost keeps one peak inside the search space:
+    // every measure converges there, a little off the truth (the DRRs keep the rim the radiographs
+    // lost) and at a lower similarity than the clean radiographs reach (best-neighbour). Measured
+    // (best-neighbour, Nelder-Mead): NCC 0.9979 at 0.20 / 0.20 off, gradient correlation 0.9885 at
+    // 0.19 / 0.17, mutual information 2.41 / 2.44 at 0.63 / 0.34 (clean: 1.000, 0.9999, 2.53).
+    std::vector<std::vector<float>> saturated = clean;
+    for (auto &image : saturated) {
+        std::vector<float> sorted = image;
+        std::sort(sorted.begin(), sorted.end());
+        const float clip = sorted[sorted.size() / 3];
+        for (float &x : image) x = std::max(x, clip);
+    }
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
+        drr_register_params p = params(measure, 3000);
+        p.levels = 2;
+        const drr_register_result right = run(s, clean, p);  // best-neighbour
         for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD}) {
             CAPTURE(measure);
             CAPTURE(optimizer);
-            drr_register_params p = params(measure, 400);
             p.optimizer = optimizer;
-            p.levels = 2;
-            // A detector saturated over its brightest third: clipped line integrals.
-            std::vector<std::vector<float>> saturated = clean;
-            for (auto &image : saturated) {
-                std::vector<float> sorted = image;
-                std::sort(sorted.begin(), sorted.end());
-                const float clip = sorted[sorted.size() / 3];
-                for (float &x : image) x = std::max(x, clip);
-            }
-            const drr_register_result a = run(s, saturated, p);
-            CHECK(a.evaluations <= 400);
-            CHECK((a.outcome == DRR_REGISTER_CONVERGED || a.outcome == DRR_REGISTER_EVALUATION_BUDGET));
-            // Radiographs of another CT (the phantom mirrored): a pose and a status, within the budget.
-            std::vector<std::vector<float>> other = clean;
-            for (auto &image : other) std::reverse(image.begin(), image.end());
-            const drr_register_result b = run(s, other, p);
-            CHECK(b.evaluations <= 400);
-            CHECK(b.outcome != DRR_REGISTER_DEGENERATE);
-            CHECK(b.similarity < a.similarity);
-            // A start on a corner of the search space.
-            drr_pose corner;
-            double *c = &corner.rx_deg;
-            for (int k = 0; k < 6; ++k) c[k] = p.search.hi[k];
-            const drr_register_result d = run(s, clean, p, corner);
-            CHECK(d.evaluations <= 400);
-            CHECK(d.outcome != DRR_REGISTER_DEGENERATE);
+            const drr_register_result r = run(s, saturated, p);
+            report("saturated", r, truth);
+            CHECK(r.outcome == DRR_REGISTER_CONVERGED);
+            CHECK(r.at_bound == 0u);
+            CHECK(r.evaluations <= 3000);
+            CHECK(std::isfinite(r.similarity));
+            CHECK(r.similarity < right.similarity);
+            CHECK(worst_error(r.pose, truth) < (measure == DRR_MEASURE_MUTUAL_INFORMATION ? 1.0 : 0.3));
         }
+    }
+}
+
+TEST_CASE("Registration under bad conditions: radiographs of another CT end within budget, clearly worse") {
+    Setup s;
+    const std::vector<std::vector<float>> clean = s.radiographs(truth);
+    // Another patient (box_patient, not a pose of the textured phantom), imaged by the same views
+    // at the same pose in a context of its own, registered in the context of the first CT.
+    Setup other(1, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION, 32, box_patient(n));
+    const std::vector<std::vector<float>> foreign = other.radiographs(truth);
+    // How much lower the best similarity of another CT's radiographs stays than that of the right
+    // CT's and than the other CT's in its own context (both best-neighbour). Measured
+    // (best-neighbour, Nelder-Mead): NCC 0.827 / 0.825 against 1.000 (own 1.000); gradient
+    // correlation 0.558 / 0.559 against 0.9999 (own 1.000); mutual information 0.994 / 0.988 against
+    // 2.53 (own 1.97).
+    const double margin[4] = {0.0, 0.1, 0.3, 0.5};
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
+        drr_register_params p = params(measure, 3000);
+        p.levels = 2;
+        // Best-neighbour, the right CT's radiographs and the other CT's in its own context.
+        const drr_register_result right = run(s, clean, p);
+        const drr_register_result own = run(other, foreign, p);
+        report("the right CT", right, truth);
+        report("another CT in its own context", own, truth);
+        for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD}) {
+            CAPTURE(measure);
+            CAPTURE(optimizer);
+            p.optimizer = optimizer;
+            p.max_evaluations = 3000;
+            const drr_register_result r = run(s, foreign, p);
+            const drr_register_result again = run(s, foreign, p);
+            report("another CT", r, truth);
+            // A terminal outcome (no clock: no time budget), not degenerate: the radiographs have
+            // contrast. Which one depends on where the mismatch's cost peaks (gradient correlation
+            // and Nelder-Mead end on rx's bound, the others converge inside), but not on the run.
+            CHECK((r.outcome == DRR_REGISTER_CONVERGED || r.outcome == DRR_REGISTER_AT_BOUND ||
+                   r.outcome == DRR_REGISTER_EVALUATION_BUDGET));
+            CHECK(again.outcome == r.outcome);
+            CHECK(std::memcmp(&again.pose, &r.pose, sizeof r.pose) == 0);
+            CHECK(again.similarity == r.similarity);
+            CHECK(again.evaluations == r.evaluations);
+            CHECK(r.evaluations <= 3000);
+            CHECK(std::isfinite(r.similarity));
+            CHECK(r.similarity < right.similarity - margin[measure]);
+            CHECK(r.similarity < own.similarity - margin[measure]);
+            // The firmness probes run (NCC, gradient correlation), but what they call weak varies with
+            // the measure and the optimizer (measured: tx and tz, sometimes ry or rx, or nothing), so
+            // it is reported, not asserted.
+            CHECK(r.probed == (measure != DRR_MEASURE_MUTUAL_INFORMATION));
+            // A small budget binds here as on the right CT: the probes' 27 kept back, the rest spent.
+            p.max_evaluations = 60;
+            const drr_register_result cut = run(s, foreign, p);
+            report("another CT, 60 evaluations", cut, truth);
+            CHECK(cut.outcome == DRR_REGISTER_EVALUATION_BUDGET);
+            CHECK(cut.evaluations <= 60);
+            if (!p.firmness) CHECK(cut.evaluations == 60);
+        }
+    }
+}
+
+TEST_CASE("Registration under bad conditions: a start on a corner of the search space") {
+    Setup s;
+    const std::vector<std::vector<float>> clean = s.radiographs(truth);
+    // The truth inside, 2.8 to 11.7 (degrees, mm) from the corners: converged on it (measured: at
+    // most 0.02 off). Mutual information is left out: its cost has other peaks that far out
+    // (measured: Nelder-Mead converges 9 off from either corner).
+    // The truth 0.5 mm beyond the bounds of tx (above) and ty (below): ended on those two bounds
+    // and no other, the other parameters near the truth (measured: at most 1.26 off, making up for
+    // the 0.5 mm the bounds withhold).
+    const drr_pose beyond = {truth.rx_deg, truth.ry_deg, truth.rz_deg, 4.5, -3.5, truth.tz_mm};
+    const std::vector<std::vector<float>> outside = s.radiographs(beyond);
+    const uint32_t tx_ty = (1u << 3) | (1u << 4);
+    for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION})
+        for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD})
+            for (bool high : {false, true}) {
+                CAPTURE(measure);
+                CAPTURE(optimizer);
+                CAPTURE(high);
+                drr_register_params p = params(measure, 3000);
+                p.optimizer = optimizer;
+                p.levels = 2;
+                const drr_register_result r = run(s, clean, p, corner_of(p.search, high));
+                report(high ? "from the high corner" : "from the low corner", r, truth);
+                CHECK(r.outcome == DRR_REGISTER_CONVERGED);
+                CHECK(r.at_bound == 0u);
+                CHECK(r.evaluations <= 3000);
+                CHECK(worst_error(r.pose, truth) < 0.1);
+
+                p.search.hi[3] = 4.0;
+                p.search.lo[4] = -3.0;
+                const drr_register_result b = run(s, outside, p, corner_of(p.search, high));
+                report(high ? "beyond tx, ty, from the high corner" : "beyond tx, ty, from the low corner", b, beyond);
+                CHECK(b.outcome == DRR_REGISTER_AT_BOUND);
+                CHECK(b.at_bound == tx_ty);
+                CHECK(b.evaluations <= 3000);
+                CHECK(b.pose.tx_mm > 4.0 - p.final_step[3]);
+                CHECK(b.pose.ty_mm < -3.0 + p.final_step[4]);
+                CHECK(worst_error(b.pose, beyond, tx_ty) < 1.5);
+            }
 }
 
 TEST_CASE("Registration refuses radiographs with NaN or infinite pixels, masked out or not") {
