@@ -16,6 +16,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/wait.h>
@@ -239,6 +240,21 @@ std::string gantry_view(int gantry_deg) {
            R"(, "sad_mm": 1000, "sid_mm": 1500, "cols": 64, "rows": 48, "pixel_mm": 6.25})";
 }
 const std::string ap_view = gantry_view(0);
+
+// The AP view written out as explicit vectors, `key` (if given) with `value` (JSON) instead.
+std::string explicit_view(const std::string &key, const std::string &value) {
+    const std::vector<std::pair<std::string, std::string>> keys = {{"source_mm", "[0, 0, 1000]"},
+                                                                   {"detector_center_mm", "[0, 0, -500]"},
+                                                                   {"detector_u", "[1, 0, 0]"},
+                                                                   {"detector_v", "[0, -1, 0]"},
+                                                                   {"pixel_mm", "[6.25, 6.25]"},
+                                                                   {"cols", "64"},
+                                                                   {"rows", "48"}};
+    std::string text;
+    for (const auto &[name, default_value] : keys)
+        text += (text.empty() ? "{\"" : ", \"") + name + "\": " + (name == key ? value : default_value);
+    return text + "}";
+}
 
 // The light-field scene of these tests, in a work directory: a 64^3 torso phantom of 6 mm voxels
 // (drr-phantom writes it in some 40 ms; the built-in 256^3 phantom costs half a second per tool
@@ -553,6 +569,10 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
         REQUIRE_MESSAGE(at != std::string::npos, from);
         return text.replace(at, from.size(), to);
     };
+    // The scene with a second view, explicit, `key` set to `value`.
+    const auto with_view = [&](const std::string &key, const std::string &value) {
+        return edited(ap_view, ap_view + ", " + explicit_view(key, value));
+    };
     std::string many_views = ap_view;  // one more than DRR_MAX_VIEWS
     for (int k = 1; k < 65; ++k) many_views += ", " + ap_view;
     const Bad bad_scenes[] = {
@@ -570,6 +590,21 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
         {"zero.json", edited(R"("cols": 64)", R"("cols": 0)"), ".views[0].cols", "must be 1..16384"},
         {"string.json", edited(R"("cols": 64)", R"("cols": "8")"), ".views[0].cols", "must be an integer"},
         {"many.json", edited(ap_view, many_views), ".views", "must be an array of 1..64 views"},
+        // An explicit view (the second) is checked as drr_set_view() checks it, with its tolerance of
+        // 1e-6, when the file is read: not later, as a bare status naming neither file nor view.
+        {"zero_u.json", with_view("detector_u", "[0, 0, 0]"), ".views[1].detector_u",
+         "must be a unit vector (length 0, tolerance 1e-06)"},
+        {"long_v.json", with_view("detector_v", "[0, -1.00001, 0]"), ".views[1].detector_v",
+         "must be a unit vector (length 1.00001, tolerance 1e-06)"},
+        {"skew.json", with_view("detector_v", "[0.6, -0.8, 0]"), ".views[1].detector_v",
+         "not orthogonal to detector_u (dot product 0.6, tolerance 1e-06)"},
+        {"parallel.json", with_view("detector_v", "[1, 0, 0]"), ".views[1].detector_v",
+         "not orthogonal to detector_u (dot product 1, tolerance 1e-06)"},
+        {"pitch.json", with_view("pixel_mm", "[6.25, 0]"), ".views[1].pixel_mm[1]", "must be > 0 mm"},
+        {"negative.json", with_view("pixel_mm", "[-6.25, 6.25]"), ".views[1].pixel_mm[0]", "must be > 0 mm"},
+        {"plane.json", with_view("source_mm", "[300, 0, -500]"), ".views[1].source_mm",
+         "on the detector plane (0 mm from it, must be more than 0.0004 mm)"},
+        {"far.json", with_view("source_mm", "[0, 0, 2e6]"), ".views[1].source_mm[2]", "must be within +-1e+06 mm"},
     };
     for (const Bad &bad : bad_scenes) {
         CAPTURE(bad.name);
@@ -588,6 +623,10 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
         }
     }
     CHECK(mentions(run(slab_tool + " --plan --scene " + lf.dir / "type.json"), "u8"));
+    // Within the tolerance an explicit view passes, as drr_set_view() takes it.
+    write_file(lf.dir / "near.json", with_view("detector_u", "[1.0000005, 0, 0]"));
+    const Result near = run(slab_tool + " --plan --scene " + lf.dir / "near.json");
+    CHECK_MESSAGE(near.exit_code == 0, near.output);
     CHECK_FALSE(fs::exists(lf.dir / "x.tif"));
 
     // A scene file is the whole geometry: drr-render's command line does not mix it with one.

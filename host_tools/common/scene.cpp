@@ -68,6 +68,54 @@ drr_view gantry_view(double sad, double sid, double gantry, int cols, int rows, 
     return view;
 }
 
+// drr_set_view()'s rules for an explicit view (drr.h; lib/core/geometry.cpp, check_view), checked
+// here so that a bad view is refused naming its file, index and key, not later as a bare status.
+// The parser holds no context: the rules are mirrored, with the library's documented tolerance.
+constexpr double axis_tolerance = 1e-6;  // drr.h, drr_set_view(): unit and orthogonal axes within 1e-6
+
+double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+void within_coordinates(const double *values, int count, const std::string &where) {
+    for (int i = 0; i < count; ++i)
+        if (std::abs(values[i]) > DRR_MAX_COORDINATE_MM)
+            fail(where + "[" + std::to_string(i) + "]", format("must be within +-%g mm", DRR_MAX_COORDINATE_MM));
+}
+
+void check_explicit_view(const drr_view &view, const std::string &where) {
+    for (int i = 0; i < 2; ++i)
+        if (!(view.pixel_mm[i] > 0.0)) fail(where + ".pixel_mm[" + std::to_string(i) + "]", "must be > 0 mm");
+    within_coordinates(view.source_mm, 3, where + ".source_mm");
+    within_coordinates(view.detector_center_mm, 3, where + ".detector_center_mm");
+    const double extent = std::max(double(view.cols) * view.pixel_mm[0], double(view.rows) * view.pixel_mm[1]);
+    if (extent > DRR_MAX_COORDINATE_MM)
+        fail(where + ".pixel_mm",
+             format("the detector (cols x pixel_mm, rows x pixel_mm) exceeds %g mm a side", DRR_MAX_COORDINATE_MM));
+    const auto unit = [&](const char *key, const double *axis) {
+        const double length = std::sqrt(dot3(axis, axis));
+        if (!(std::abs(length - 1.0) <= axis_tolerance))
+            fail(where + "." + key,
+                 format("must be a unit vector (length %.9g, tolerance %g)", length, axis_tolerance));
+    };
+    unit("detector_u", view.detector_u);
+    unit("detector_v", view.detector_v);
+    const double cosine = dot3(view.detector_u, view.detector_v);
+    if (!(std::abs(cosine) <= axis_tolerance))
+        fail(where + ".detector_v",
+             format("not orthogonal to detector_u (dot product %.9g, tolerance %g)", cosine, axis_tolerance));
+    // The source must stand off the detector plane: farther than the tolerance times the detector's
+    // larger side (at least 1 mm), as drr_set_view() measures it.
+    const double *u = view.detector_u, *v = view.detector_v;
+    const double normal[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double offset[3] = {view.source_mm[0] - view.detector_center_mm[0],
+                              view.source_mm[1] - view.detector_center_mm[1],
+                              view.source_mm[2] - view.detector_center_mm[2]};
+    const double distance = std::abs(dot3(normal, offset)) / std::sqrt(dot3(normal, normal));
+    const double least = axis_tolerance * std::max(1.0, extent);
+    if (!(distance > least))
+        fail(where + ".source_mm",
+             format("on the detector plane (%.9g mm from it, must be more than %g mm)", distance, least));
+}
+
 drr_view read_view(const json &j, const std::string &where) {
     if (j.contains("gantry_deg")) {
         only_keys(j, {"gantry_deg", "sad_mm", "sid_mm", "cols", "rows", "pixel_mm"}, where);
@@ -94,6 +142,7 @@ drr_view read_view(const json &j, const std::string &where) {
     view.pixel_mm[1] = pitch[1];
     view.cols = pixels(j["cols"], where + ".cols");
     view.rows = pixels(j["rows"], where + ".rows");
+    check_explicit_view(view, where);
     return view;
 }
 
