@@ -29,9 +29,16 @@ bool checked(drr::fuzz::ContextMemory &mem, Call call) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
     drr::fuzz::Input in(data, size);
     // A small configuration (the sizes themselves are checked by drr_context_size's own tests).
+    // Every value is read into a local of its own, in the order written: the arguments of one call
+    // are evaluated in an unspecified order (clang left to right, g++ right to left), which would
+    // give the same input another meaning under each compiler. This order is clang's, the one the
+    // corpus was found with.
     const uint8_t shape = in.take<uint8_t>();
-    drr_config cfg = drr::test::make_config(1 + (shape & 1), 1 + ((shape >> 1) & 1), 1 + in.take<uint8_t>() % 16,
-                                            1 + in.take<uint8_t>() % 16, in.take<uint8_t>() & 0x0f);
+    const uint8_t max_cols = in.take<uint8_t>();
+    const uint8_t max_rows = in.take<uint8_t>();
+    const uint8_t features = in.take<uint8_t>();
+    drr_config cfg = drr::test::make_config(1 + (shape & 1), 1 + ((shape >> 1) & 1), 1 + max_cols % 16,
+                                            1 + max_rows % 16, features & 0x0f);
     if (shape & 0x80) cfg.trilinear_step_mm = in.take<double>();
     static drr::fuzz::ContextMemory mem;
     if (!mem.init(cfg)) return 0;
@@ -39,7 +46,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
     drr_volume volume;
     std::memset(&volume, 0, sizeof volume);
     for (int a = 0; a < 3; ++a) volume.dims[a] = 1 + in.take<uint8_t>() % 6;
-    if (shape & 0x40) volume.dims[in.take<uint8_t>() % 3] = in.take<int32_t>();
+    if (shape & 0x40) {
+        // The extent first, then the axis: the order C++17 gave the assignment this was
+        // (dims[take()] = take(): the right side is sequenced first, by both compilers).
+        const int32_t extent = in.take<int32_t>();
+        const uint8_t axis = in.take<uint8_t>();
+        volume.dims[axis % 3] = extent;
+    }
     for (int a = 0; a < 3; ++a) volume.spacing_mm[a] = in.take<double>();
     for (int a = 0; a < 3; ++a) volume.origin_mm[a] = in.take<double>();
     volume.voxel_type = in.take<uint8_t>() % 4;
