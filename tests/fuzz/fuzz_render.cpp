@@ -2,9 +2,11 @@
 // struct taken raw from the input (NaN, infinities, huge and negative values, unknown codes):
 // configuration, volume, isocentre, views (raw and from the gantry shorthand), pose, method and
 // image length. Every call must return a status; a refused call must leave the context bytes and
-// the image untouched; an accepted render must give finite, non-negative line integrals.
+// the image untouched; an accepted render must write every one of the view's cols x rows pixels,
+// each a finite, non-negative line integral, and nothing after them.
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "fuzz_support.hpp"
@@ -13,7 +15,26 @@ using drr::fuzz::expect;
 
 namespace {
 
-constexpr float sentinel = -12345.0f;
+// What the image holds before a render: a quiet NaN with a payload of its own, compared bytewise.
+// No accepted pixel can be a NaN, and no NaN a bug might write has these bits by chance.
+constexpr uint32_t sentinel_bits = 0x7fedcba9u;
+void fill_sentinel(float *at) { std::memcpy(at, &sentinel_bits, sizeof *at); }
+bool is_sentinel(const float *at) { return std::memcmp(at, &sentinel_bits, sizeof *at) == 0; }
+
+// A view this input set: how (raw or through the gantry shorthand) and its size.
+struct SetView {
+    const char *setup = nullptr;  // nullptr: not set
+    int32_t cols = 0, rows = 0;
+};
+
+const char *method_name(int32_t method) {
+    switch (method) {
+        case DRR_METHOD_SIDDON: return "siddon";
+        case DRR_METHOD_TRILINEAR: return "trilinear";
+        case DRR_METHOD_LIGHTFIELD: return "lightfield";
+        default: return "unknown method";
+    }
+}
 
 // A refused call changes nothing; returns whether it was accepted.
 template <typename Call>
@@ -72,9 +93,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
     for (double &x : isocenter) x = in.take<double>();
     checked(mem, [&] { return drr_set_volume(mem.ctx, &volume, isocenter); });
 
+    SetView views[3];  // the indices a set_view can be accepted at (max_views is at most 2)
     for (int v = 0; v < 2; ++v) {
         drr_view view;
-        if (in.take<uint8_t>() & 1) {
+        const bool gantry_view = in.take<uint8_t>() & 1;
+        if (gantry_view) {
             const double sad = in.take<double>(), sid = in.take<double>(), gantry = in.take<double>(),
                          pitch = in.take<double>();
             const int32_t cols = in.take<int8_t>(), rows = in.take<int8_t>();
@@ -89,7 +112,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
             view.rows = in.take<int8_t>();
         }
         const int32_t index = in.take<int8_t>() % 3;
-        checked(mem, [&] { return drr_set_view(mem.ctx, index, &view); });
+        if (checked(mem, [&] { return drr_set_view(mem.ctx, index, &view); })) {
+            expect(index >= 0 && index < 3, "a view accepted at an index beyond max_views");
+            views[index] = {gantry_view ? "gantry" : "raw", view.cols, view.rows};
+        }
     }
 
     for (int r = 0; r < 3 && in.rest_size() > 0; ++r) {
@@ -98,15 +124,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
         for (int k = 0; k < 6; ++k) p[k] = in.take<double>();
         const int32_t view = in.take<int8_t>() % 3, method = in.take<uint8_t>() % 5;
         const std::size_t len = in.take<uint16_t>() % 300;
-        std::vector<float> image(len + 1, sentinel);  // one more: nothing written past len
+        std::vector<float> image(len + 1);  // one more: nothing written past len
+        for (float &x : image) fill_sentinel(&x);
         const bool rendered = checked(mem, [&] { return drr_render(mem.ctx, view, method, &pose, image.data(), len); });
+        std::size_t written = 0;  // the pixels that must have been written: the view's, all of them
         if (rendered) {
-            for (std::size_t i = 0; i < len; ++i)
-                if (image[i] != sentinel) expect(std::isfinite(image[i]) && image[i] >= 0.0f, "a bad pixel");
-        } else {
-            for (std::size_t i = 0; i < len; ++i) expect(image[i] == sentinel, "a refused render wrote the image");
+            expect(view >= 0 && view < 3 && views[view].setup != nullptr, "a render of a view never set");
+            const SetView &set = views[view];
+            written = std::size_t(set.cols) * std::size_t(set.rows);
+            expect(written <= len, "a render into an image smaller than the view");
+            for (std::size_t i = 0; i < written; ++i) {
+                expect(!is_sentinel(&image[i]), "an accepted render left a pixel of the view unwritten");
+                expect(std::isfinite(image[i]) && image[i] >= 0.0f, "a bad pixel");
+            }
+            drr::fuzz::count_accepted(std::string("render ") + method_name(method) + " " + set.setup);
         }
-        expect(image[len] == sentinel, "a render wrote past image_len");
+        for (std::size_t i = written; i <= len; ++i)
+            expect(is_sentinel(&image[i]),
+                   rendered ? "a render wrote past the view's pixels" : "a refused render wrote the image");
     }
     return 0;
 }

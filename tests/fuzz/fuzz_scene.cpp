@@ -14,6 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
         const drr::tools::Scene scene = drr::tools::parse_scene(text, "/fuzz/scene.json");
         const drr_config cfg = drr::tools::scene_config(scene, 0);
         drr::fuzz::expect(drr_context_size(&cfg) > 0, "an accepted scene gives a configuration the library refuses");
+        drr::fuzz::count_accepted("scene");
     } catch (const std::runtime_error &) {
         // refused with a message
     }

@@ -96,6 +96,7 @@ void try_blob(World &w, const unsigned char *blob, std::size_t bytes, std::size_
     std::vector<unsigned char> before = w.mem.snapshot();
     drr_status attached = drr_attach_slab(w.mem.ctx, 0, blob, bytes);
     if (attached != DRR_OK) expect(w.mem.same_as(before), "a refused attach changed the context");
+    if (attached == DRR_OK) drr::fuzz::count_accepted("slab attach");
     if (attached != DRR_OK) {
         // The same bytes through the chunked load: refused at begin, a chunk or the end.
         drr_status status = drr_slab_load_begin(w.mem.ctx, 0, bytes);
@@ -109,6 +110,7 @@ void try_blob(World &w, const unsigned char *blob, std::size_t bytes, std::size_
             const std::vector<unsigned char> mid = w.mem.snapshot();
             status = drr_slab_load_end(w.mem.ctx, 0);
             if (status != DRR_OK) expect(w.mem.same_as(mid), "a refused load_end changed the context");
+            if (status == DRR_OK) drr::fuzz::count_accepted("slab chunked load");
         }
         attached = status;
     }

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "../config_support.hpp"
@@ -19,6 +21,15 @@ inline void expect(bool ok, const char *what) {
     std::fprintf(stderr, "fuzz: %s\n", what);
     std::abort();
 }
+
+// How many calls of each kind were accepted ("render siddon raw", "slab attach", ...), counted by
+// the targets: the replay driver prints them, and fails with --expect-accepted when one is zero,
+// so a corpus that no longer reaches the checks on accepted calls does not pass unnoticed.
+inline std::map<std::string, std::size_t> &accepted_counts() {
+    static std::map<std::string, std::size_t> counts;
+    return counts;
+}
+inline void count_accepted(const std::string &kind) { ++accepted_counts()[kind]; }
 
 // Takes values from the input front to back; past its end every value is zero bytes.
 class Input {
