@@ -11,6 +11,7 @@ project(drr VERSION ${drr_version_MAJOR}.${drr_version_MINOR}.${drr_version_PATC
 
 option(DRR_BUILD_HOST_TOOLS "Build the host tools (need libtiff, libpng, zlib, CLI11)" ON)
 option(DRR_BUILD_TESTS "Build the test suite" ON)
+option(DRR_BUILD_TIMING "Build drr-timing, the target's timing program (firmware dependencies only)" ON)
 
 include(GNUInstallDirs)
 
@@ -39,6 +40,10 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_subdirectory(lib)
 add_subdirectory(firmware_api)
+# The default phantom: the host tools and drr-timing build it; it needs only OpenMP.
+if(DRR_BUILD_HOST_TOOLS OR DRR_BUILD_TIMING)
+  add_subdirectory(host_tools/phantom)
+endif()
 if(DRR_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)
 endif()

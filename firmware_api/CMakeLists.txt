@@ -34,3 +34,9 @@ else()
 endif()
 
 include(package.cmake)
+
+# drr-timing, the target's timing program: drr.h, the default phantom, the C++ standard library,
+# OpenMP and POSIX only, so it builds in the firmware and cross builds.
+if(DRR_BUILD_TIMING)
+  add_subdirectory(tools)
+endif()

@@ -9,8 +9,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # --- file formats (host_tools/io) ---
 add_subdirectory(io)
 
-# --- phantoms (host_tools/phantom) ---
-add_subdirectory(phantom)
+# --- phantoms (host_tools/phantom): added by the root CMakeLists.txt, for drr-timing too ---
 
 # --- programs ---
 add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/image_error.cpp common/progress.cpp common/register_setup.cpp common/scene.cpp

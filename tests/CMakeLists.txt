@@ -43,3 +43,31 @@ endif()
 
 # Fuzz targets and the replay of their corpora (tests/fuzz).
 add_subdirectory(fuzz)
+
+# drr-timing: a smoke test per method it is run with (a small detector, so that qemu gets through
+# it quickly) and bad options, which must exit 2 with the usage. In a cross build the script runs
+# it through the cross-compiling emulator. Exit status and report lines only: no timing checks.
+if(TARGET drr-timing)
+  string(REPLACE ";" "|" timing_emulator "${CMAKE_CROSSCOMPILING_EMULATOR}")
+  function(drr_timing_test name)
+    cmake_parse_arguments(arg "" "EXIT;METHOD;RENDERS;REGISTRATIONS;CSV" "ARGS" ${ARGN})
+    string(REPLACE ";" "|" args "${arg_ARGS}")
+    add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:drr-timing> "-DEMULATOR=${timing_emulator}"
+      "-DARGS=${args}" -DEXIT=${arg_EXIT} -DMETHOD=${arg_METHOD} -DRENDERS=${arg_RENDERS}
+      -DREGISTRATIONS=${arg_REGISTRATIONS} -DCSV=${arg_CSV} -P ${PROJECT_SOURCE_DIR}/firmware_api/tools/timing_smoke.cmake)
+  endfunction()
+  drr_timing_test(timing_siddon EXIT 0 METHOD siddon RENDERS 5 REGISTRATIONS 1 CSV ${CMAKE_CURRENT_BINARY_DIR}/timing_siddon.csv
+    ARGS --method siddon --cols 64 --rows 64 --renders 5 --registrations 1 --csv ${CMAKE_CURRENT_BINARY_DIR}/timing_siddon.csv)
+  drr_timing_test(timing_lightfield EXIT 0 METHOD lightfield RENDERS 5 REGISTRATIONS 1
+    ARGS --method lightfield --views 2 --cols 64 --rows 64 --renders 5 --registrations 1 --threads 2 --pin)
+  drr_timing_test(timing_trilinear EXIT 0 METHOD trilinear RENDERS 3 REGISTRATIONS 0
+    ARGS --method trilinear --cols 64 --rows 48 --renders 3 --registrations 0)
+  set(bad_options "--bogus" "--views|3" "--renders" "--renders|5x" "--threads|0" "--method|fast" "--slab|x.slab"
+    "--method|lightfield|--slab|x.slab|--cols|64" "stray")
+  set(index 0)
+  foreach(bad IN LISTS bad_options)
+    math(EXPR index "${index} + 1")
+    string(REPLACE "|" ";" bad "${bad}")
+    drr_timing_test(timing_usage_${index} EXIT 2 ARGS ${bad})
+  endforeach()
+endif()
