@@ -42,7 +42,19 @@ struct Run {
     AlignedArray<drr_register_result> results;
     AlignedArray<std::int64_t> render_ns, register_ns, sorted;
     std::string pinning;  // what pin_threads() said
+    std::string load;     // /proc/loadavg before the run: how busy the machine was
 };
+
+std::string load_average() {
+    char text[64] = "unknown";
+    if (std::FILE *f = std::fopen("/proc/loadavg", "r")) {
+        float one = 0, five = 0, fifteen = 0;
+        if (std::fscanf(f, "%f %f %f", &one, &five, &fifteen) == 3)
+            std::snprintf(text, sizeof text, "%.2f %.2f %.2f (1, 5, 15 min)", one, five, fifteen);
+        std::fclose(f);
+    }
+    return text;
+}
 
 uint32_t feature_of(int32_t method) {
     return method == DRR_METHOD_SIDDON      ? DRR_FEATURE_SIDDON
@@ -61,6 +73,7 @@ drr_pose render_pose(const drr_search_space &s, int i) {
 void prepare(Run &run) {
     const TimingOptions &o = run.options;
     const int32_t method = o.method;
+    run.load = load_average();
     run.cpus = usable_cpus();  // before pinning narrows this thread's mask
     run.threads = o.threads > 0 ? o.threads : std::min(run.cpus, DRR_MAX_THREADS);
     std::fprintf(stderr, "drr-timing: building the default phantom...\n");
@@ -144,6 +157,7 @@ void print_setup(const Run &run) {
     std::printf("drr-timing, library %u\n", drr_version_number());
     std::printf("machine: %s, %d usable CPUs\n", drr::bench::describe_machine().c_str(), run.cpus);
     std::printf("date: %s\n", date);
+    std::printf("load average before the run: %s\n", run.load.c_str());
     std::printf("scene: default torso phantom %dx%dx%d at %g mm; %s\n", scene.volume.dims[0], scene.volume.dims[1],
                 scene.volume.dims[2], scene.volume.spacing_mm[0], scene.description.c_str());
     std::printf("method: %s, %d view(s)\n", method_name(method), scene.views);

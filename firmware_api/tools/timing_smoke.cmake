@@ -30,6 +30,7 @@ set(lines
   "^drr-timing, library [0-9]+\n"
   "\nmachine: [^\n]+, [0-9]+ usable CPUs\n"
   "\ndate: [^\n]+\n"
+  "\nload average before the run: [^\n]+\n"
   "\nscene: default torso phantom 256x256x256 at 2 mm; [^\n]+\n"
   "\nmethod: ${METHOD}, [12] view\\(s\\)\n"
   "\nthreads: [0-9]+ \\(OMP_WAIT_POLICY [^\n]+\\)\n"
