@@ -10,7 +10,9 @@ namespace drr::timing {
 namespace {
 
 constexpr double truth_fraction[6] = {0.274, -0.166, 0.122, 0.229, -0.171, 0.113};
-constexpr double start_offset = 0.4;
+// Off the truth by these fractions of the half-widths, (r + k) mod 3 choosing: never a whole
+// number of the search's steps (which start at 0.4 half-widths in the default scene).
+constexpr double start_offset[3] = {0.37, 0.23, 0.31};
 constexpr int start_signs[8][6] = {{1, 1, 1, 1, 1, 1},    {-1, -1, -1, -1, -1, -1}, {1, -1, 1, -1, 1, -1},
                                    {-1, 1, -1, 1, -1, 1}, {1, 1, -1, -1, 1, 1},     {-1, -1, 1, 1, -1, -1},
                                    {1, -1, -1, 1, 1, -1}, {-1, 1, 1, -1, -1, 1}};
@@ -35,7 +37,7 @@ drr_pose truth_pose(const drr_search_space &s) {
 drr_pose start_pose(const drr_search_space &s, int r) {
     double p[6];
     values(truth_pose(s), p);
-    for (int k = 0; k < 6; ++k) p[k] += start_signs[r % 8][k] * start_offset * 0.5 * (s.hi[k] - s.lo[k]);
+    for (int k = 0; k < 6; ++k) p[k] += start_signs[r % 8][k] * start_offset[(r + k) % 3] * 0.5 * (s.hi[k] - s.lo[k]);
     return pose_of(p);
 }
 
@@ -84,10 +86,10 @@ void print_registration_line(std::FILE *to, const RegistrationSummary &s) {
     std::fprintf(to,
                  "registration: %d of %d within %g deg and %g mm of the truth on every parameter; largest error %.3f "
                  "deg, %.3f mm; evaluations median %lld, max %lld (gradient correlation, best-neighbour, %d levels, "
-                 "starts %g half-widths off the truth)\n",
+                 "starts %g-%g half-widths off the truth)\n",
                  s.found, s.calls, success_deg, success_mm, s.worst_deg, s.worst_mm,
                  static_cast<long long>(s.median_evaluations), static_cast<long long>(s.max_evaluations), levels,
-                 start_offset);
+                 start_offset[1], start_offset[0]);
 }
 
 }  // namespace drr::timing

@@ -14,8 +14,8 @@ namespace drr::timing {
 // scene (+-5 deg, +-10 mm) the pose of tests/test_register.cpp, off the search's step lattice.
 drr_pose truth_pose(const drr_search_space &search);
 
-// Start r: the truth moved 0.4 half-widths along every parameter (2 deg, 4 mm in the default
-// scene), with signs from a cycle of 8 patterns.
+// Start r: the truth moved 0.23-0.37 half-widths along every parameter (1.15-1.85 deg,
+// 2.3-3.7 mm in the default scene), with signs from a cycle of 8 patterns.
 drr_pose start_pose(const drr_search_space &search, int r);
 
 // Gradient correlation over the scene's views with `method`, best-neighbour, 3 levels, steps from

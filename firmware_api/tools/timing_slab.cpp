@@ -101,7 +101,7 @@ void set_slab_views(const Slabs &slabs, TimingScene &scene) {
         if (scene.search.lo[p] > scene.search.hi[p])
             throw std::runtime_error("the slabs' search spaces do not overlap");
     char text[160];
-    std::snprintf(text, sizeof text, "%d view(s) from the slab headers, view 0: %d x %d pixels of %.4g mm", slabs.count,
+    std::snprintf(text, sizeof text, "%d view(s) from the slab headers, view 0: %d x %d pixels of %.5g mm", slabs.count,
                   int(scene.view[0].cols), int(scene.view[0].rows), scene.view[0].pixel_mm[0]);
     scene.description = text;
 }
