@@ -76,12 +76,13 @@ void prepare(Run &run) {
     run.load = load_average();
     run.cpus = usable_cpus();  // before pinning narrows this thread's mask
     run.threads = o.threads > 0 ? o.threads : std::min(run.cpus, DRR_MAX_THREADS);
-    std::fprintf(stderr, "drr-timing: building the default phantom...\n");
-    make_phantom(run.scene);
-    if (!o.slabs.empty()) {
+    if (!o.slabs.empty()) {  // first: a bad file fails before the phantom is built
         read_slabs(o.slabs, run.slabs);
         set_slab_views(run.slabs, run.scene);
-    } else {
+    }
+    std::fprintf(stderr, "drr-timing: building the default phantom...\n");
+    make_phantom(run.scene);
+    if (o.slabs.empty()) {
         set_default_views(run.scene, o.views, o.cols, o.rows);
         if (method == DRR_METHOD_LIGHTFIELD) {
             std::fprintf(stderr, "drr-timing: building the slab in memory...\n");
