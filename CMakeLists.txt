@@ -13,6 +13,27 @@ option(DRR_BUILD_HOST_TOOLS "Build the host tools (need libtiff, libpng, zlib, C
 option(DRR_BUILD_TESTS "Build the test suite" ON)
 option(DRR_BUILD_TIMING "Build drr-timing, the target's timing program (firmware dependencies only)" ON)
 
+# Features a scene may leave out: a build without one holds none of its code, and its calls return
+# DRR_ERR_UNSUPPORTED (lib/core/features.hpp). README.md, "Leaving features out".
+option(DRR_WITH_SIDDON "Exact ray casting (Siddon, Jacobs et al.); light slabs are built with it" ON)
+option(DRR_WITH_TRILINEAR "Fixed-step trilinear ray casting" ON)
+option(DRR_WITH_LIGHTFIELD "Light-field rendering from slabs, the slab calls and formats" ON)
+option(DRR_WITH_REGISTRATION "drr_register(): similarity measures and optimisers" ON)
+if(NOT DRR_WITH_SIDDON AND NOT DRR_WITH_TRILINEAR AND NOT DRR_WITH_LIGHTFIELD)
+  message(FATAL_ERROR "DRR_WITH_SIDDON, DRR_WITH_TRILINEAR, DRR_WITH_LIGHTFIELD: at least one way to render is needed")
+endif()
+set(drr_all_features ON)
+foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+  if(NOT DRR_WITH_${feature})
+    set(drr_all_features OFF)
+  endif()
+endforeach()
+# The host tools render with every method, build slabs and register: a trimmed build is a firmware build.
+if(DRR_BUILD_HOST_TOOLS AND NOT drr_all_features)
+  message(FATAL_ERROR "DRR_BUILD_HOST_TOOLS needs every DRR_WITH_* feature; set -DDRR_BUILD_HOST_TOOLS=OFF "
+                      "for a feature-trimmed (firmware) build")
+endif()
+
 include(GNUInstallDirs)
 
 set(CMAKE_CXX_STANDARD 17)

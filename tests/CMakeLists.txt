@@ -12,11 +12,47 @@ function(drr_add_test name)
   doctest_discover_tests(${name})
 endfunction()
 
-drr_add_test(test_core SOURCES test_binning.cpp test_lightfield.cpp test_stiff_geometry.cpp test_optimizer.cpp test_siddon.cpp test_siddon_packet.cpp test_similarity.cpp
-  test_trilinear.cpp
-  LIBS drr_core)
-drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_register.cpp test_slab_format.cpp test_slab_render.cpp
-  test_stiff_render.cpp LIBS drr::drr)
+# The core's own tests, each file with the features whose code it calls (a feature-trimmed build
+# has only those; the C API tests below skip their cases instead, api_support.hpp, needs()).
+set(core_tests "")
+if(DRR_WITH_SIDDON)
+  list(APPEND core_tests test_siddon_packet.cpp)
+endif()
+if(DRR_WITH_TRILINEAR)
+  list(APPEND core_tests test_trilinear.cpp)
+endif()
+if(DRR_WITH_SIDDON AND DRR_WITH_TRILINEAR)
+  list(APPEND core_tests test_siddon.cpp test_stiff_geometry.cpp)
+endif()
+if(DRR_WITH_SIDDON AND DRR_WITH_LIGHTFIELD)
+  list(APPEND core_tests test_lightfield.cpp)
+endif()
+if(DRR_WITH_REGISTRATION)
+  list(APPEND core_tests test_binning.cpp test_optimizer.cpp test_similarity.cpp)
+endif()
+if(core_tests)
+  drr_add_test(test_core SOURCES ${core_tests} LIBS drr_core)
+endif()
+drr_add_test(test_api SOURCES test_api.cpp test_errors.cpp test_features.cpp test_register.cpp test_slab_format.cpp
+  test_slab_render.cpp test_stiff_render.cpp LIBS drr::drr)
+# What test_features.cpp expects drr_compiled_features() to say: this build's DRR_WITH_* options.
+set(expected_features 0)
+set(feature_bit_SIDDON 1)
+set(feature_bit_TRILINEAR 2)
+set(feature_bit_LIGHTFIELD 4)
+set(feature_bit_REGISTRATION 8)
+foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+  if(DRR_WITH_${feature})
+    math(EXPR expected_features "${expected_features} | ${feature_bit_${feature}}")
+  endif()
+endforeach()
+target_compile_definitions(test_api PRIVATE DRR_EXPECTED_FEATURES=${expected_features}u)
+
+# The library holds the code of exactly the features it was built with: marker functions of each
+# feature are in libdrr iff its DRR_WITH_* option is on (feature_symbols.cmake, with nm).
+add_test(NAME feature_symbols COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:drr>
+  -DWITH_SIDDON=${DRR_WITH_SIDDON} -DWITH_TRILINEAR=${DRR_WITH_TRILINEAR} -DWITH_LIGHTFIELD=${DRR_WITH_LIGHTFIELD}
+  -DWITH_REGISTRATION=${DRR_WITH_REGISTRATION} -P ${CMAKE_CURRENT_SOURCE_DIR}/feature_symbols.cmake)
 if(NOT DRR_SANITIZE)
   drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
 endif()
@@ -25,6 +61,7 @@ endif()
 add_executable(test_c_client test_c_client.c)
 target_link_libraries(test_c_client PRIVATE drr::drr m)
 add_test(NAME c_client COMMAND test_c_client)
+set_tests_properties(c_client PROPERTIES SKIP_RETURN_CODE 77)  # a build without Siddon
 # Host-side tests: file formats, tools.
 if(DRR_BUILD_HOST_TOOLS)
   drr_add_test(test_io SOURCES test_io.cpp LIBS drr_io)
@@ -56,13 +93,29 @@ if(TARGET drr-timing)
       "-DARGS=${args}" -DEXIT=${arg_EXIT} -DMETHOD=${arg_METHOD} -DRENDERS=${arg_RENDERS}
       -DREGISTRATIONS=${arg_REGISTRATIONS} -DCSV=${arg_CSV} -P ${PROJECT_SOURCE_DIR}/firmware_api/tools/timing_smoke.cmake)
   endfunction()
-  drr_timing_test(timing_siddon EXIT 0 METHOD siddon RENDERS 5 REGISTRATIONS 1 CSV ${CMAKE_CURRENT_BINARY_DIR}/timing_siddon.csv
-    ARGS --method siddon --cols 64 --rows 64 --renders 5 --registrations 1 --csv ${CMAKE_CURRENT_BINARY_DIR}/timing_siddon.csv)
-  drr_timing_test(timing_lightfield EXIT 0 METHOD lightfield RENDERS 5 REGISTRATIONS 1
-    ARGS --method lightfield --views 2 --cols 64 --rows 64 --renders 5 --registrations 1 --threads 2 --pin)
-  drr_timing_test(timing_trilinear EXIT 0 METHOD trilinear RENDERS 3 REGISTRATIONS 0
-    ARGS --method trilinear --cols 64 --rows 48 --renders 3 --registrations 0)
-  set(bad_options "--bogus" "--views|3" "--renders" "--renders|5x" "--threads|0" "--method|fast" "--slab|x.slab"
+  # Each run with the features it needs; a trimmed build refuses the others as usage errors.
+  if(DRR_WITH_SIDDON AND DRR_WITH_REGISTRATION)
+    drr_timing_test(timing_siddon EXIT 0 METHOD siddon RENDERS 5 REGISTRATIONS 1 CSV ${CMAKE_CURRENT_BINARY_DIR}/timing_siddon.csv
+      ARGS --method siddon --cols 64 --rows 64 --renders 5 --registrations 1 --csv ${CMAKE_CURRENT_BINARY_DIR}/timing_siddon.csv)
+  endif()
+  if(DRR_WITH_SIDDON AND DRR_WITH_LIGHTFIELD AND DRR_WITH_REGISTRATION)
+    drr_timing_test(timing_lightfield EXIT 0 METHOD lightfield RENDERS 5 REGISTRATIONS 1
+      ARGS --method lightfield --views 2 --cols 64 --rows 64 --renders 5 --registrations 1 --threads 2 --pin)
+  endif()
+  if(DRR_WITH_TRILINEAR)
+    drr_timing_test(timing_trilinear EXIT 0 METHOD trilinear RENDERS 3 REGISTRATIONS 0
+      ARGS --method trilinear --cols 64 --rows 48 --renders 3 --registrations 0)
+  endif()
+  if(NOT DRR_WITH_REGISTRATION)
+    drr_timing_test(timing_no_registration EXIT 2 ARGS --registrations 1)
+  endif()
+  foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD)
+    string(TOLOWER ${feature} method)
+    if(NOT DRR_WITH_${feature})
+      drr_timing_test(timing_no_${method} EXIT 2 ARGS --method ${method} --registrations 0)
+    endif()
+  endforeach()
+  set(bad_options "--bogus" "--views|3" "--renders" "--renders|5x" "--threads|0" "--method|fast" "--method|siddon|--slab|x.slab"
     "--method|lightfield|--slab|x.slab|--cols|64" "stray")
   set(index 0)
   foreach(bad IN LISTS bad_options)

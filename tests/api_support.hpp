@@ -17,6 +17,25 @@ namespace drr::test {
 inline constexpr double nan_value = std::numeric_limits<double>::quiet_NaN();
 inline constexpr double inf_value = std::numeric_limits<double>::infinity();
 
+// The features this build of the library holds (drr_compiled_features()): a feature-trimmed build
+// (DRR_WITH_* OFF) skips the test cases that need a feature it left out, decorated with
+// `* needs(...)`; test_features.cpp checks what it answers instead.
+inline bool compiled(uint32_t features) { return (drr_compiled_features() & features) == features; }
+inline doctest::skip needs(uint32_t features) { return doctest::skip(!compiled(features)); }
+
+// For cases that need a way to render but not a given one: the first of Siddon, trilinear and
+// light field that the build holds, as a feature bit and as a method.
+inline uint32_t first_render_feature() {
+    for (uint32_t f : {DRR_FEATURE_SIDDON, DRR_FEATURE_TRILINEAR, DRR_FEATURE_LIGHTFIELD})
+        if (compiled(f)) return f;
+    return 0;
+}
+inline int32_t method_of(uint32_t feature) {
+    return feature == DRR_FEATURE_SIDDON      ? DRR_METHOD_SIDDON
+           : feature == DRR_FEATURE_TRILINEAR ? DRR_METHOD_TRILINEAR
+                                              : DRR_METHOD_LIGHTFIELD;
+}
+
 // 64-byte aligned memory for a context, freed with the object.
 struct ContextMemory {
     void *bytes = nullptr;

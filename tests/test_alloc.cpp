@@ -122,7 +122,8 @@ TEST_CASE("The counter sees heap calls of this thread and of OpenMP's threads") 
     CHECK(in_team >= 2);
 }
 
-TEST_CASE("After init, no call allocates: set volume, set view, render, errors") {
+TEST_CASE("After init, no call allocates: set volume, set view, render, errors" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     const int n = 40;
     const auto voxels = textured_phantom(n);
     for (int threads : {1, 2, 4}) {
@@ -162,7 +163,8 @@ TEST_CASE("After init, no call allocates: set volume, set view, render, errors")
     }
 }
 
-TEST_CASE("After init, no light-field call allocates: slab building, attach, chunked load, render, errors") {
+TEST_CASE("After init, no light-field call allocates: slab building, attach, chunked load, render, errors" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     const int n = 24;
     const auto voxels = textured_phantom(n);
     const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
@@ -251,7 +253,8 @@ TEST_CASE("After init, no light-field call allocates: slab building, attach, chu
     }
 }
 
-TEST_CASE("After init, registration allocates nothing: every measure, optimizer and level, budgets, refusals") {
+TEST_CASE("After init, registration allocates nothing: every measure, optimizer and level, budgets, refusals" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     const int n = 24;
     const auto voxels = textured_phantom(n);
     const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());

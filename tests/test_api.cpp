@@ -30,7 +30,8 @@ std::vector<float> render_with_threads(int threads, const std::vector<int16_t> &
 
 }  // namespace
 
-TEST_CASE("Images are bitwise identical for 1 to 16 threads, both methods") {
+TEST_CASE("Images are bitwise identical for 1 to 16 threads, both methods" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     const int n = 48;
     const auto voxels = textured_phantom(n);
     const drr_pose pose = {4.0, -3.0, 10.0, 5.0, -2.0, 7.0};
@@ -49,7 +50,7 @@ TEST_CASE("Images are bitwise identical for 1 to 16 threads, both methods") {
     }
 }
 
-TEST_CASE("Context size grows with what the configuration holds, and init refuses less") {
+TEST_CASE("Context size grows with what the configuration holds, and init refuses less" * needs(DRR_FEATURE_SIDDON)) {
     const drr_config one_view = make_config(2, 1, 512, 512, DRR_FEATURE_SIDDON);
     const drr_config eight_views = make_config(2, 8, 512, 512, DRR_FEATURE_SIDDON);
     const size_t small = drr_context_size(&one_view);
@@ -68,7 +69,7 @@ TEST_CASE("Context size grows with what the configuration holds, and init refuse
     std::free(memory);
 }
 
-TEST_CASE("A copied context renders the same image") {
+TEST_CASE("A copied context renders the same image" * needs(DRR_FEATURE_SIDDON)) {
     const int n = 32;
     const auto voxels = textured_phantom(n);
     const drr_config cfg = make_config(2, 1, 40, 30, DRR_FEATURE_SIDDON);
@@ -111,7 +112,8 @@ TEST_CASE("The gantry shorthand follows the convention of DESIGN.md") {
     CHECK(v.pixel_mm[1] == 0.5);
 }
 
-TEST_CASE("Rendering through drr.h matches the closed form of a water box") {
+TEST_CASE("Rendering through drr.h matches the closed form of a water box" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     // 20 x 20 x 20 voxels of 2 mm, water box of voxels 5..14 on every axis: 20 mm thick.
     const int n = 20;
     std::vector<int16_t> voxels(n * n * n, -1000);

@@ -87,6 +87,12 @@ int main(void) {
                 voxels[(k * N + j) * N + i] =
                     (int16_t)((i >= 4 && i < 20 && j >= 4 && j < 20 && k >= 4 && k < 20) ? 0 : -1000);
 
+    /* A feature-trimmed build (drr_compiled_features()) without Siddon: nothing here runs; ctest
+     * reports the test as skipped (SKIP_RETURN_CODE 77). Without light fields, the second part. */
+    if ((drr_compiled_features() & DRR_FEATURE_SIDDON) == 0) {
+        printf("C client: skipped, this build has no DRR_FEATURE_SIDDON\n");
+        return 77;
+    }
     memset(&cfg, 0, sizeof cfg);
     cfg.struct_size = sizeof cfg;
     cfg.threads = 2;
@@ -119,7 +125,9 @@ int main(void) {
     expect(drr_version_number() == DRR_VERSION_NUMBER, "version");
     free(memory);
 
-    {
+    if ((drr_compiled_features() & DRR_FEATURE_LIGHTFIELD) == 0) {
+        printf("C client: light-field part skipped, this build has no DRR_FEATURE_LIGHTFIELD\n");
+    } else {
         /* A host-side builder context and the controller's light-field-only context. */
         drr_context *builder = NULL, *controller = NULL;
         void *builder_memory, *controller_memory;

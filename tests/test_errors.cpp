@@ -51,7 +51,7 @@ drr_view gantry_view(int cols, int rows) {
 
 TEST_CASE("drr_context_size is 0 for every invalid configuration") {
     CHECK(drr_context_size(nullptr) == 0);
-    const drr_config good = make_config(2, 2, 64, 64, DRR_FEATURE_SIDDON);
+    const drr_config good = make_config(2, 2, 64, 64, first_render_feature());
     CHECK(drr_context_size(&good) > 0);
     auto with = [&](auto change) {
         drr_config c = good;
@@ -79,7 +79,7 @@ TEST_CASE("drr_context_size is 0 for every invalid configuration") {
 }
 
 TEST_CASE("drr_context_init says why it refuses, and writes nothing") {
-    const drr_config good = make_config(1, 1, 8, 8, DRR_FEATURE_SIDDON);
+    const drr_config good = make_config(1, 1, 8, 8, first_render_feature());
     const size_t size = drr_context_size(&good);
     std::vector<unsigned char> storage(size + 128);
     unsigned char *aligned = storage.data() + (64 - reinterpret_cast<uintptr_t>(storage.data()) % 64) % 64;
@@ -150,16 +150,18 @@ TEST_CASE("Calls on a missing or never-initialised context are out of order") {
         CHECK(std::all_of(std::begin(garbage), std::end(garbage), [](unsigned char b) { return b == 0xA5; }));
     }
     // A fresh context has neither volume nor view.
-    const drr_config cfg = make_config(1, 1, 4, 4, DRR_FEATURE_SIDDON);
+    const drr_config cfg = make_config(1, 1, 4, 4, first_render_feature());
+    const int32_t method = method_of(first_render_feature());
     ContextMemory mem(cfg);
     for (float &p : image) p = sentinel;
-    CHECK(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &pose, image, 16) == DRR_ERR_STATE);
+    CHECK(drr_render(mem.ctx, 0, method, &pose, image, 16) == DRR_ERR_STATE);
     REQUIRE(drr_set_view(mem.ctx, 0, &view) == DRR_OK);
-    CHECK(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &pose, image, 16) == DRR_ERR_STATE);
+    CHECK(drr_render(mem.ctx, 0, method, &pose, image, 16) == DRR_ERR_STATE);
     for (float p : image) CHECK(p == sentinel);
 }
 
-TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps the old one") {
+TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps the old one" *
+          needs(DRR_FEATURE_SIDDON)) {
     Scene scene;
     const std::vector<float> before = scene.render_ok();
     auto refuse = [&](drr_status expected, auto change, const char *what) {
@@ -218,7 +220,8 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
     CHECK(scene.render_ok() == before);
 }
 
-TEST_CASE("drr_set_volume refuses a volume too long for the trilinear step: every render stays bounded") {
+TEST_CASE("drr_set_volume refuses a volume too long for the trilinear step: every render stays bounded" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     drr_config cfg = make_config(1, 1, 4, 4, DRR_FEATURE_TRILINEAR);
     cfg.trilinear_step_mm = DRR_MIN_SPACING_MM;
     ContextMemory mem(cfg);
@@ -235,7 +238,7 @@ TEST_CASE("drr_set_volume refuses a volume too long for the trilinear step: ever
     CHECK(drr_set_volume(exact.ctx, &vol, origin_point()) == DRR_OK);
 }
 
-TEST_CASE("drr_set_view refuses degenerate views with their own status") {
+TEST_CASE("drr_set_view refuses degenerate views with their own status" * needs(DRR_FEATURE_SIDDON)) {
     Scene scene;
     auto refuse = [&](drr_status expected, int index, auto change, const char *what) {
         drr_view v = scene.view;
@@ -304,7 +307,7 @@ TEST_CASE("drr_view_from_gantry refuses bad numbers and leaves its output alone"
     CHECK(std::memcmp(&out, &copy, sizeof out) == 0);
 }
 
-TEST_CASE("drr_render refuses bad calls and leaves the image untouched") {
+TEST_CASE("drr_render refuses bad calls and leaves the image untouched" * needs(DRR_FEATURE_SIDDON)) {
     Scene scene;
     std::vector<float> image(200, sentinel);
     auto refuse = [&](drr_status expected, int view, int32_t method, const drr_pose *pose, size_t len,

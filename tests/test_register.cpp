@@ -112,7 +112,8 @@ drr_register_result run(Setup &s, const std::vector<std::vector<float>> &images,
 
 }  // namespace
 
-TEST_CASE("Registration recovers a known pose from noise-free Siddon radiographs of two views") {
+TEST_CASE("Registration recovers a known pose from noise-free Siddon radiographs of two views" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION})
@@ -141,7 +142,8 @@ TEST_CASE("Registration recovers a known pose from noise-free Siddon radiographs
             }
 }
 
-TEST_CASE("Registration with masks, coarse to fine: the masked-out pixels do not count at any level") {
+TEST_CASE("Registration with masks, coarse to fine: the masked-out pixels do not count at any level" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     std::vector<std::vector<float>> images = s.radiographs(truth);
     // View 1's left third is garbage (a bright block) and masked out; so is one pixel of view 0.
@@ -173,7 +175,8 @@ TEST_CASE("Registration with masks, coarse to fine: the masked-out pixels do not
     }
 }
 
-TEST_CASE("Registration: a budget spent just as a binned level converges reports that level, unprobed") {
+TEST_CASE("Registration: a budget spent just as a binned level converges reports that level, unprobed" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD}) {
@@ -202,7 +205,8 @@ TEST_CASE("Registration: a budget spent just as a binned level converges reports
     }
 }
 
-TEST_CASE("Registration runs only the levels the images support") {
+TEST_CASE("Registration runs only the levels the images support" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     // 40 x 36 pixels: binned once 20 x 18, twice 10 x 9 (below DRR_MIN_LEVEL_PIXELS).
@@ -223,7 +227,7 @@ TEST_CASE("Registration runs only the levels the images support") {
     CHECK(flat.outcome == DRR_REGISTER_EVALUATION_BUDGET);
 }
 
-TEST_CASE("Registration keeps its evaluation and time budgets") {
+TEST_CASE("Registration keeps its evaluation and time budgets" * needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD})
@@ -265,7 +269,8 @@ TEST_CASE("Registration keeps its evaluation and time budgets") {
     CHECK(r.evaluations <= 1 + 3 * 12);
 }
 
-TEST_CASE("Registration: a pose beyond the search space ends on its bound and says so") {
+TEST_CASE("Registration: a pose beyond the search space ends on its bound and says so" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     drr_pose far = truth;
     far.tx_mm = 6.0;
@@ -278,7 +283,8 @@ TEST_CASE("Registration: a pose beyond the search space ends on its bound and sa
     CHECK(r.pose.tx_mm == 4.0);
 }
 
-TEST_CASE("Registration under bad conditions: a blank or a constant radiograph is degenerate, at no cost") {
+TEST_CASE("Registration under bad conditions: a blank or a constant radiograph is degenerate, at no cost" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> clean = s.radiographs(truth);
     // drr.h: a radiograph without contrast is DRR_OK with outcome DRR_REGISTER_DEGENERATE, the
@@ -308,7 +314,8 @@ TEST_CASE("Registration under bad conditions: a blank or a constant radiograph i
                 }
 }
 
-TEST_CASE("Registration: the same pose and similarity, bit for bit, for 1 and 3 threads") {
+TEST_CASE("Registration: the same pose and similarity, bit for bit, for 1 and 3 threads" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup one(1), three(3);
     const std::vector<std::vector<float>> images = one.radiographs(truth);
     for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION}) {
@@ -331,7 +338,8 @@ TEST_CASE("Registration: the same pose and similarity, bit for bit, for 1 and 3 
     }
 }
 
-TEST_CASE("Registration: bad calls get their own status and leave the result untouched") {
+TEST_CASE("Registration: bad calls get their own status and leave the result untouched" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     const float *radiographs[2] = {images[0].data(), images[1].data()};
@@ -494,7 +502,8 @@ TEST_CASE("Registration: bad calls get their own status and leave the result unt
     CHECK(drr_context_size(&cfg) >= drr_context_size(&plain) + 2 * std::size_t(cols) * rows * sizeof(float));
 }
 
-TEST_CASE("Registration says which parameters the views hold weakly: with one view, the depth") {
+TEST_CASE("Registration says which parameters the views hold weakly: with one view, the depth" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     // One AP view (gantry 0: the beam runs along room z), then the two oblique views.
     std::vector<int16_t> voxels = textured_phantom(n);
     const drr_volume volume = describe_volume(n, spacing, DRR_VOXEL_I16_HU, voxels.data());
@@ -554,7 +563,8 @@ TEST_CASE("Registration says which parameters the views hold weakly: with one vi
     CHECK(quick.evaluations == both.evaluations - DRR_FIRMNESS_EVALUATIONS);
 }
 
-TEST_CASE("Registration under bad conditions: saturated pixels still converge, near the truth") {
+TEST_CASE("Registration under bad conditions: saturated pixels still converge, near the truth" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> clean = s.radiographs(truth);
     // A detector saturated over its brightest third: the lowest third of the line integrals (the
@@ -591,7 +601,8 @@ TEST_CASE("Registration under bad conditions: saturated pixels still converge, n
     }
 }
 
-TEST_CASE("Registration under bad conditions: radiographs of another CT end within budget, clearly worse") {
+TEST_CASE("Registration under bad conditions: radiographs of another CT end within budget, clearly worse" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> clean = s.radiographs(truth);
     // Another patient (box_patient, not a pose of the textured phantom), imaged by the same views
@@ -648,7 +659,8 @@ TEST_CASE("Registration under bad conditions: radiographs of another CT end with
     }
 }
 
-TEST_CASE("Registration under bad conditions: a start on a corner of the search space") {
+TEST_CASE("Registration under bad conditions: a start on a corner of the search space" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> clean = s.radiographs(truth);
     // The truth inside, 2.8 to 11.7 (degrees, mm) from the corners: converged on it (measured: at
@@ -689,7 +701,8 @@ TEST_CASE("Registration under bad conditions: a start on a corner of the search 
             }
 }
 
-TEST_CASE("Registration refuses radiographs with NaN or infinite pixels, masked out or not") {
+TEST_CASE("Registration refuses radiographs with NaN or infinite pixels, masked out or not" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> clean = s.radiographs(truth);
     std::vector<uint8_t> mask(clean[1].size(), 1);
@@ -713,7 +726,8 @@ TEST_CASE("Registration refuses radiographs with NaN or infinite pixels, masked 
             }
 }
 
-TEST_CASE("Registration: fixed parameters are neither at a bound nor weak, and every probe is counted") {
+TEST_CASE("Registration: fixed parameters are neither at a bound nor weak, and every probe is counted" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const drr_pose shifted = {0, 0, 0, 2.29, -1.71, 1.13};
     const std::vector<std::vector<float>> images = s.radiographs(shifted);
@@ -730,7 +744,8 @@ TEST_CASE("Registration: fixed parameters are neither at a bound nor weak, and e
 
 TEST_CASE(
     "Registration: the firmness probes respect the time budget, bounds must be renderable poses, the clock must tell "
-    "the time") {
+    "the time" *
+    needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
     Setup s;
     const std::vector<std::vector<float>> images = s.radiographs(truth);
     // A clock that advances one second per reading, counted.

@@ -126,7 +126,8 @@ std::vector<unsigned char> unchecked_header(const drr_slab_info &info, std::vect
 
 }  // namespace
 
-TEST_CASE("Slab header: drr_slab_read_header gives back what drr_slab_write_header was given") {
+TEST_CASE("Slab header: drr_slab_read_header gives back what drr_slab_write_header was given" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const Slab slab = build_slab(scene);
     const drr_slab_info &info = slab.info;
@@ -214,7 +215,8 @@ TEST_CASE("Slab header: drr_slab_read_header gives back what drr_slab_write_head
     }
 }
 
-TEST_CASE("Slab header: a NaN or an infinity in any number, or a bad count, is refused by writing and by reading") {
+TEST_CASE("Slab header: a NaN or an infinity in any number, or a bad count, is refused by writing and by reading" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const Slab slab = build_slab(scene);
     const std::vector<unsigned char> written(slab.blob.data(), slab.blob.data() + DRR_SLAB_HEADER_BYTES);
@@ -286,7 +288,8 @@ TEST_CASE("Slab header: a NaN or an infinity in any number, or a bad count, is r
         refused(with_count(&drr_slab_info::shard_index, index), "shard_index = " + std::to_string(index));
 }
 
-TEST_CASE("Attach: each bad slab has its own status, and the slab attached before stays") {
+TEST_CASE("Attach: each bad slab has its own status, and the slab attached before stays" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const Slab good = build_slab(scene);
     REQUIRE(drr_attach_slab(scene.ctx(), 0, good.blob.data(), good.blob.size()) == DRR_OK);
@@ -394,7 +397,8 @@ TEST_CASE("Attach: each bad slab has its own status, and the slab attached befor
     CHECK(same_floats(scene.render(DRR_METHOD_LIGHTFIELD, pose), image));
 }
 
-TEST_CASE("Chunked load: the bytes announced are the slab's length, neither fewer nor more") {
+TEST_CASE("Chunked load: the bytes announced are the slab's length, neither fewer nor more" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const Slab good = build_slab(scene);
     const Blob &blob = good.blob;
@@ -420,7 +424,7 @@ TEST_CASE("Chunked load: the bytes announced are the slab's length, neither fewe
     CHECK(same_floats(loader.render(DRR_METHOD_LIGHTFIELD, identity), scene.render(DRR_METHOD_LIGHTFIELD, identity)));
 }
 
-TEST_CASE("Slice building: refusals leave the slice alone") {
+TEST_CASE("Slice building: refusals leave the slice alone" * needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const drr_slab_info info = scene.plan();
     std::vector<float> slice(slice_samples(info), sentinel);
@@ -447,7 +451,7 @@ TEST_CASE("Slice building: refusals leave the slice alone") {
     CHECK_FALSE(untouched());
 }
 
-TEST_CASE("Slab planning: refusals leave the output alone") {
+TEST_CASE("Slab planning: refusals leave the output alone" * needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     drr_slab_info out;
     std::memset(&out, 0x5a, sizeof out);
@@ -496,7 +500,8 @@ TEST_CASE("Slab planning: refusals leave the output alone") {
 
 // The header-size field (bytes 12..15) is checked after the header checksum, so a corrupt
 // byte there reads as corrupt, as anywhere else in the header (it once read as "not a slab").
-TEST_CASE("A corrupt byte in the header-size field is a checksum error, as in the rest of the header") {
+TEST_CASE("A corrupt byte in the header-size field is a checksum error, as in the rest of the header" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const Slab slab = build_slab(scene);
     for (std::size_t at = 12; at < 16; ++at) {
@@ -509,7 +514,8 @@ TEST_CASE("A corrupt byte in the header-size field is a checksum error, as in th
 }
 
 // Headers and payloads that a checksum cannot catch, because a sick tool wrote them so.
-TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and sample values") {
+TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and sample values" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const Slab slab = build_slab(scene);
     std::vector<unsigned char> header(DRR_SLAB_HEADER_BYTES);
@@ -580,7 +586,8 @@ TEST_CASE("Slab checks beyond the checksum: scales, slice and shard sizes, and s
     CHECK(f32_out == 1.0f);
 }
 
-TEST_CASE("Encoding slab values: each bad value or scale has its own status, and the output stays untouched") {
+TEST_CASE("Encoding slab values: each bad value or scale has its own status, and the output stays untouched" *
+          needs(DRR_FEATURE_LIGHTFIELD)) {
     const float nan_float = std::numeric_limits<float>::quiet_NaN();
     const float inf_float = std::numeric_limits<float>::infinity();
     // The bad value comes last: nothing may be written before it is found.

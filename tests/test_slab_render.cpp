@@ -18,7 +18,8 @@
 using namespace drr::test;
 using namespace drr::test::lightfield;
 
-TEST_CASE("Light field: at the identity pose each pixel is its slab sample, inside the search space close to Siddon") {
+TEST_CASE("Light field: at the identity pose each pixel is its slab sample, inside the search space close to Siddon" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     for (double gantry : {0.0, 30.0}) {
         CAPTURE(gantry);
         Setup setup;
@@ -67,7 +68,8 @@ TEST_CASE("Light field: at the identity pose each pixel is its slab sample, insi
     }
 }
 
-TEST_CASE("Light field: slabs and images are bitwise the same for 1 and 3 threads") {
+TEST_CASE("Light field: slabs and images are bitwise the same for 1 and 3 threads" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Setup one_thread, three_threads;
     one_thread.threads = 1;
     three_threads.threads = 3;
@@ -83,7 +85,8 @@ TEST_CASE("Light field: slabs and images are bitwise the same for 1 and 3 thread
         CHECK(same_floats(one.render(DRR_METHOD_LIGHTFIELD, pose), three.render(DRR_METHOD_LIGHTFIELD, pose)));
 }
 
-TEST_CASE("Light-field calls out of order or outside the configuration") {
+TEST_CASE("Light-field calls out of order or outside the configuration" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const std::size_t pixels = scene.pixels();
     expect_render_refused(scene.ctx(), 0, DRR_METHOD_LIGHTFIELD, identity, pixels, DRR_ERR_STATE, "no slab yet");
@@ -228,7 +231,8 @@ TEST_CASE("Light-field calls out of order or outside the configuration") {
     }
 }
 
-TEST_CASE("A slab loaded in chunks renders as the borrowed one, also from a bytewise copy of the context") {
+TEST_CASE("A slab loaded in chunks renders as the borrowed one, also from a bytewise copy of the context" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     Slab slab = build_slab(scene);
     REQUIRE(drr_attach_slab(scene.ctx(), 0, slab.blob.data(), slab.blob.size()) == DRR_OK);
@@ -281,7 +285,8 @@ TEST_CASE("A slab loaded in chunks renders as the borrowed one, also from a byte
                           "loaded slab of the old CT");
 }
 
-TEST_CASE("Coverage: a pose just inside the slab renders, just outside is out of range and writes nothing") {
+TEST_CASE("Coverage: a pose just inside the slab renders, just outside is out of range and writes nothing" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;  // gantry 0: room x runs along the detector's u, and along the planes' u and s axes
     const Slab slab = build_slab(scene);
     const drr_slab_info &info = slab.info;
@@ -330,7 +335,8 @@ TEST_CASE("Coverage: a pose just inside the slab renders, just outside is out of
     CHECK(largest(scene.render(DRR_METHOD_SIDDON, drr_pose{0, 30.0, 0, 0, 0, 0})) > 0.5);
 }
 
-TEST_CASE("A new CT, isocentre or view detaches the slabs made for the old one, and only those") {
+TEST_CASE("A new CT, isocentre or view detaches the slabs made for the old one, and only those" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Setup setup;
     setup.max_views = 2;  // both views the same imager: one slab fits both
     Scene scene(setup);
@@ -388,7 +394,8 @@ TEST_CASE("A new CT, isocentre or view detaches the slabs made for the old one, 
     detached(1, "other isocentre");
 }
 
-TEST_CASE("16-bit slabs: U16 and F16 render as their float32 slab, to their rounding") {
+TEST_CASE("16-bit slabs: U16 and F16 render as their float32 slab, to their rounding" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     Scene scene;
     const Slab f32 = build_slab(scene);
     const std::size_t count = slab_samples(f32.info);
@@ -451,7 +458,8 @@ TEST_CASE("16-bit slabs: U16 and F16 render as their float32 slab, to their roun
 // A slab sample integrates its whole line; a DRR pixel only the segment from the source to the
 // pixel. A pose that pushes tissue past the detector plane must be out of range even while its
 // rays stay inside the slab's samples.
-TEST_CASE("Coverage: a pose that moves tissue across the detector plane is out of range") {
+TEST_CASE("Coverage: a pose that moves tissue across the detector plane is out of range" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD)) {
     std::vector<int16_t> voxels = textured_phantom(phantom_n);
     const drr_volume volume = describe_volume(phantom_n, spacing_mm, DRR_VOXEL_I16_HU, voxels.data());
     // The tissue box's lowest z face (voxels above the -900 HU air threshold), as drr_set_volume finds it.

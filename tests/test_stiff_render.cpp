@@ -251,7 +251,8 @@ constexpr int32_t voxel_types[] = {DRR_VOXEL_F32_MU, DRR_VOXEL_I16_HU};
 
 }  // namespace
 
-TEST_CASE("Stiff render: gimbal lock (ry = +-90 degrees) matches the closed form") {
+TEST_CASE("Stiff render: gimbal lock (ry = +-90 degrees) matches the closed form" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     drr_view view;
     REQUIRE(drr_view_from_gantry(500.0, 800.0, 30.0, 40, 36, 1.6, &view) == DRR_OK);
     for (int32_t type : voxel_types)
@@ -270,7 +271,8 @@ TEST_CASE("Stiff render: gimbal lock (ry = +-90 degrees) matches the closed form
         }
 }
 
-TEST_CASE("Stiff render: the source inside the CT integrates only from the source onwards") {
+TEST_CASE("Stiff render: the source inside the CT integrates only from the source onwards" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     drr_view view;
     std::memset(&view, 0, sizeof view);
     const double source[3] = {1.3, -2.2, 4.1}, center[3] = {0.0, 0.0, -400.0};
@@ -294,7 +296,8 @@ TEST_CASE("Stiff render: the source inside the CT integrates only from the sourc
         }
 }
 
-TEST_CASE("Stiff render: rays along voxel faces (pixels on voxel boundaries) leave no defect lines") {
+TEST_CASE("Stiff render: rays along voxel faces (pixels on voxel boundaries) leave no defect lines" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     // A distant source (nearly parallel rays along z) and 41 x 41 pixels of one voxel's pitch at
     // the isocentre, centred at even mm there: on voxel faces. Every ray runs within a hair of an
     // x face and a y face through the whole volume.
@@ -329,7 +332,8 @@ TEST_CASE("Stiff render: rays along voxel faces (pixels on voxel boundaries) lea
     }
 }
 
-TEST_CASE("Stiff render: a CT moved out of every ray gives an image of exact zeros") {
+TEST_CASE("Stiff render: a CT moved out of every ray gives an image of exact zeros" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     drr_view view;
     REQUIRE(drr_view_from_gantry(1000.0, 1500.0, 0.0, 16, 16, 2.0, &view) == DRR_OK);
     for (int32_t type : voxel_types) {
@@ -340,7 +344,8 @@ TEST_CASE("Stiff render: a CT moved out of every ray gives an image of exact zer
     }
 }
 
-TEST_CASE("Stiff render: denormal mu renders finite, non-negative pixels at float's denormal precision") {
+TEST_CASE("Stiff render: denormal mu renders finite, non-negative pixels at float's denormal precision" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     // 64 times the smallest float per mm: with the air threshold at -1000 HU (only mu 0 is air)
     // the box is tissue, not air. The line integrals (about 2e-42) are themselves denormal floats,
     // whose spacing is 1.4e-45: that, not the walk, bounds the relative error.
@@ -376,7 +381,8 @@ TEST_CASE("Stiff render: denormal mu renders finite, non-negative pixels at floa
     }
 }
 
-TEST_CASE("Stiff render: float accumulation along paths of 1e2 to 1e5 voxels") {
+TEST_CASE("Stiff render: float accumulation along paths of 1e2 to 1e5 voxels" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
     // Rays nearly along x through an N x 3 x 3 bar of 1 mm voxels, every voxel tissue (float
     // mu): the trilinear field is constant inside the volume's box, so both methods must give mu
     // times the chord, and their error is the kernels' own rounding. Then the same bar in air

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "core/features.hpp"
 #include "core/geometry.hpp"
 #include "core/raycast.hpp"
 #include "core/render.hpp"
@@ -234,7 +235,8 @@ TEST_CASE("Trilinear: in a volume of constant mu the integral is mu times the ch
     CHECK(hits > 2000);
 }
 
-TEST_CASE("Trilinear agrees with Siddon and the exact integral on a smooth phantom at a quarter-voxel step") {
+TEST_CASE("Trilinear agrees with Siddon and the exact integral on a smooth phantom at a quarter-voxel step" *
+          doctest::skip(!with_siddon)) {
     // Sum of Gaussians in mu, below 1e-5 of the peak at the faces. Trilinear sampling of the voxel
     // samples approaches the line integral of the smooth field to second order in the spacing;
     // Siddon integrates the piecewise constant voxels, first order per ray (a ray almost parallel to

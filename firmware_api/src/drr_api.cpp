@@ -3,6 +3,7 @@
 
 #include "core/checksum.hpp"
 #include "core/context.hpp"
+#include "core/features.hpp"
 #include "core/firmness.hpp"
 #include "core/geometry.hpp"
 #include "core/types.hpp"
@@ -207,6 +208,8 @@ const char *drr_status_string(drr_status status) {
 
 uint32_t drr_version_number(void) { return DRR_VERSION_NUMBER; }
 
+uint32_t drr_compiled_features(void) { return drr::compiled_features; }
+
 size_t drr_context_size(const drr_config *cfg) {
     drr::Config config;
     drr::Layout layout;
@@ -255,8 +258,12 @@ drr_status drr_render(drr_context *ctx, int32_t view, int32_t method, const drr_
 
 drr_status drr_slab_checksum(const void *data, size_t bytes, uint64_t *out) {
     if (out == nullptr || (data == nullptr && bytes != 0)) return DRR_ERR_ARGUMENT;
-    *out = drr::checksum64(data, bytes);
-    return DRR_OK;
+    if constexpr (!drr::with_lightfield) {
+        return DRR_ERR_UNSUPPORTED;  // the checksum is the slabs' (lib/core/lightfield_off.cpp)
+    } else {
+        *out = drr::checksum64(data, bytes);
+        return DRR_OK;
+    }
 }
 
 drr_status drr_ct_fingerprint(const drr_context *ctx, uint64_t *out) {

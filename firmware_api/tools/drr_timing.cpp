@@ -56,12 +56,6 @@ std::string load_average() {
     return text;
 }
 
-uint32_t feature_of(int32_t method) {
-    return method == DRR_METHOD_SIDDON      ? DRR_FEATURE_SIDDON
-           : method == DRR_METHOD_TRILINEAR ? DRR_FEATURE_TRILINEAR
-                                            : DRR_FEATURE_LIGHTFIELD;
-}
-
 // Render call i's pose: spread over the middle half of the search space, the same in every run.
 drr_pose render_pose(const drr_search_space &s, int i) {
     double p[6];

@@ -20,6 +20,12 @@ bool parse_int(const char *text, long lo, long hi, int &out) {
 
 }  // namespace
 
+uint32_t feature_of(int32_t method) {
+    return method == DRR_METHOD_SIDDON      ? DRR_FEATURE_SIDDON
+           : method == DRR_METHOD_TRILINEAR ? DRR_FEATURE_TRILINEAR
+                                            : DRR_FEATURE_LIGHTFIELD;
+}
+
 const char *method_name(int32_t method) {
     return method == DRR_METHOD_SIDDON ? "siddon" : method == DRR_METHOD_TRILINEAR ? "trilinear" : "lightfield";
 }
@@ -28,12 +34,13 @@ void print_usage(std::FILE *to) {
     std::fprintf(to,
                  "usage: drr-timing [options]\n"
                  "Times drr_render() and drr_register() on the default phantom in fixed memory.\n"
-                 "  --method M          siddon, trilinear or lightfield (siddon)\n"
+                 "  --method M          siddon, trilinear or lightfield (the first the library holds)\n"
                  "  --views N           1 (the default scene's AP view) or 2 (and a lateral view) (1)\n"
                  "  --cols N, --rows N  detector pixels, %d..%d, over the default scene's 400 mm field (%d x %d)\n"
                  "  --threads N         1..%d (the CPUs this process may run on)\n"
                  "  --renders N         timed drr_render() calls, 1..10000000 (200)\n"
-                 "  --registrations N   timed drr_register() calls, 0..100000; 0 skips them (5)\n"
+                 "  --registrations N   timed drr_register() calls, 0..100000; 0 skips them (5; 0 if the\n"
+                 "                      library has no registration)\n"
                  "  --pin               pin OpenMP thread i to CPU i before timing\n"
                  "  --slab PATH         lightfield: attach this slab file (once per view, in view order)\n"
                  "                      instead of building a small slab in memory; views from the slabs\n"
@@ -42,8 +49,37 @@ void print_usage(std::FILE *to) {
                  DRR_MIN_LEVEL_PIXELS, DRR_MAX_DETECTOR_PIXELS, default_pixels, default_pixels, DRR_MAX_THREADS);
 }
 
+namespace {
+
+bool compiled(uint32_t feature) { return (drr_compiled_features() & feature) != 0; }
+
+// A feature-trimmed library (drr_compiled_features()): the first method it holds, and registrations
+// only when it has them.
+void default_to_the_build(TimingOptions &o) {
+    for (int32_t method : {DRR_METHOD_SIDDON, DRR_METHOD_TRILINEAR, DRR_METHOD_LIGHTFIELD})
+        if (compiled(feature_of(method))) {
+            o.method = method;
+            break;
+        }
+    if (!compiled(DRR_FEATURE_REGISTRATION)) o.registrations = 0;
+}
+
+// What the options ask of the library that this build left out; empty when it holds it all.
+std::string missing_from_the_build(const TimingOptions &o) {
+    if (!compiled(feature_of(o.method)))
+        return std::string("--method ") + method_name(o.method) + ": not in this build of the library";
+    if (o.registrations > 0 && !compiled(DRR_FEATURE_REGISTRATION))
+        return "--registrations: this build of the library has no registration (give --registrations 0)";
+    if (o.method == DRR_METHOD_LIGHTFIELD && o.slabs.empty() && !compiled(DRR_FEATURE_SIDDON))
+        return "--method lightfield: this build has no Siddon to build a slab with; give --slab files";
+    return "";
+}
+
+}  // namespace
+
 ParseOutcome parse_options(int argc, const char *const *argv, TimingOptions &out, std::string &error) {
     TimingOptions o;
+    default_to_the_build(o);
     bool cols_given = false, rows_given = false;
     for (int i = 1; i < argc; ++i) {
         const std::string name = argv[i];
@@ -119,6 +155,8 @@ ParseOutcome parse_options(int argc, const char *const *argv, TimingOptions &out
         }
         o.views = int(o.slabs.size());
     }
+    error = missing_from_the_build(o);
+    if (!error.empty()) return ParseOutcome::usage_error;
     out = o;
     return ParseOutcome::run;
 }

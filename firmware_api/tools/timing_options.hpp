@@ -13,14 +13,14 @@ namespace drr::timing {
 inline constexpr int default_pixels = 256;
 
 struct TimingOptions {
-    int32_t method = DRR_METHOD_SIDDON;
-    int views = 1;             // 1: the default scene's AP view; 2: and a lateral one
-    bool views_given = false;  // else, with --slab, one view per slab
+    int32_t method = DRR_METHOD_SIDDON;  // parse_options(): the first method the library holds
+    int views = 1;                       // 1: the default scene's AP view; 2: and a lateral one
+    bool views_given = false;            // else, with --slab, one view per slab
     int cols = default_pixels, rows = default_pixels;
     bool size_given = false;
     int threads = 0;  // 0: the CPUs this process may run on
     int renders = 200;
-    int registrations = 5;
+    int registrations = 5;  // parse_options(): 0 when the library has no registration
     bool pin = false;
     std::vector<std::string> slabs;  // --slab, once per view: attach these instead of building slabs
     std::string csv;                 // per-call latencies, if given
@@ -34,5 +34,8 @@ ParseOutcome parse_options(int argc, const char *const *argv, TimingOptions &out
 void print_usage(std::FILE *to);
 
 const char *method_name(int32_t method);
+
+// The DRR_FEATURE_* bit a DRR_METHOD_* renders with.
+uint32_t feature_of(int32_t method);
 
 }  // namespace drr::timing

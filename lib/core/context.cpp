@@ -6,6 +6,7 @@
 #include <new>
 #include <type_traits>
 
+#include "features.hpp"
 #include "geometry.hpp"
 #include "render.hpp"
 #include "threads.hpp"
@@ -64,7 +65,9 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     if (status != Status::ok) return status;
 
     // Only a light field needs to tell this CT from others (one more pass over the voxels).
-    const std::uint64_t fingerprint = has_lightfield() ? drr::ct_fingerprint(grid, mu_water, threshold_hu) : 0;
+    std::uint64_t fingerprint = 0;
+    if constexpr (with_lightfield)
+        if (has_lightfield()) fingerprint = drr::ct_fingerprint(grid, mu_water, threshold_hu);
 
     grid_ = grid;
     tissue_ = tissue;
@@ -72,7 +75,7 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     trilinear_step_mm_ = step;
     ct_fingerprint_ = fingerprint;
     has_volume_ = true;
-    detach_stale_slabs();
+    if constexpr (with_lightfield) detach_stale_slabs();
     return Status::ok;
 }
 
@@ -83,7 +86,7 @@ Status Context::set_view(int index, const ViewDesc &view) {
     if (status != Status::ok) return status;
     views()[index] = view;
     views_set_ |= std::uint64_t(1) << index;
-    detach_stale_slabs();
+    if constexpr (with_lightfield) detach_stale_slabs();
     return Status::ok;
 }
 
@@ -121,9 +124,13 @@ Status Context::draw(int view, const ViewDesc &imager, Method method, const Pose
     job.fan = ray_fan_in_ct(imager, pose, isocenter());
     Slab slab;
     if (method == Method::lightfield) {
-        const Status planned = plan_lightfield(view, job.fan, &slab, &job.lightfield);
-        if (planned != Status::ok) return planned;
-        job.slab = &slab;
+        if constexpr (!with_lightfield) {
+            return Status::unsupported;  // not reached: check_method() refuses it
+        } else {
+            const Status planned = plan_lightfield(view, job.fan, &slab, &job.lightfield);
+            if (planned != Status::ok) return planned;
+            job.slab = &slab;
+        }
     }
     render_image(job, config_.threads, image);
     return Status::ok;

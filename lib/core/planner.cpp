@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "context.hpp"
+#include "features.hpp"
 #include "similarity.hpp"
 
 namespace drr {
@@ -21,6 +22,7 @@ Status check_config(const Config &config) {
     if (config.max_cols < 1 || config.max_cols > max_detector_pixels) return Status::argument;
     if (config.max_rows < 1 || config.max_rows > max_detector_pixels) return Status::argument;
     if (config.features == 0 || (config.features & ~known_features) != 0) return Status::argument;
+    if ((config.features & ~compiled_features) != 0) return Status::unsupported;
     if (!std::isfinite(config.trilinear_step_mm)) return Status::not_finite;
     if (config.slab_buffer_bytes != 0 && (config.features & feature_lightfield) == 0) return Status::argument;
     if (config.histogram_bins != 0 &&
@@ -46,31 +48,36 @@ Status plan_layout(const Config &config, Layout *out) {
         layout.slabs = layout.total;
         layout.total += align_up(std::size_t(config.max_views) * sizeof(SlabSlot));
     }
-    if ((config.features & feature_registration) != 0) {
-        // One DRR, the binned radiographs and masks, and two derivative images of every level per
-        // view: just over 4 planes of floats (up to 4 x 64 x 16384^2, beyond a 32-bit address space).
-        const double image_bytes = 4.5 * double(config.max_views) * config.max_cols * config.max_rows * sizeof(float);
-        if (!(image_bytes < double(SIZE_MAX / 4))) return Status::argument;
-        layout.drr_images = layout.total;
-        layout.total += align_up(std::size_t(config.max_views) * std::size_t(config.max_cols) *
-                                 std::size_t(config.max_rows) * sizeof(float));
-        // Each radiograph binned for coarse-to-fine (its coarse levels: under a third of a plane),
-        // with the mask binned alike.
-        const std::size_t coarse = coarse_pixels(config.max_cols, config.max_rows);
-        layout.coarse_radiographs = layout.total;
-        layout.total += align_up(std::size_t(config.max_views) * coarse * sizeof(float));
-        layout.coarse_masks = layout.total;
-        layout.total += align_up(std::size_t(config.max_views) * coarse);
-        // Sobel derivatives of each radiograph, at every level, for gradient correlation.
-        layout.radiograph_gradients = layout.total;
-        layout.total += align_up(std::size_t(config.max_views) * 2 *
-                                 (std::size_t(config.max_cols) * std::size_t(config.max_rows) + coarse) *
-                                 sizeof(float));
-        layout.band_sums = layout.total;
-        layout.total += align_up(similarity_band_bytes(config.max_rows));
-        if (config.histogram_bins != 0) {
-            layout.histograms = layout.total;
-            layout.total += align_up(similarity_histogram_bytes(config.threads, config.histogram_bins));
+    // Registration's buffers; their sizes come from similarity.cpp and binning.cpp, which a build
+    // without registration leaves out (its configurations are refused above).
+    if constexpr (with_registration) {
+        if ((config.features & feature_registration) != 0) {
+            // One DRR, the binned radiographs and masks, and two derivative images of every level per
+            // view: just over 4 planes of floats (up to 4 x 64 x 16384^2, beyond a 32-bit address space).
+            const double image_bytes =
+                4.5 * double(config.max_views) * config.max_cols * config.max_rows * sizeof(float);
+            if (!(image_bytes < double(SIZE_MAX / 4))) return Status::argument;
+            layout.drr_images = layout.total;
+            layout.total += align_up(std::size_t(config.max_views) * std::size_t(config.max_cols) *
+                                     std::size_t(config.max_rows) * sizeof(float));
+            // Each radiograph binned for coarse-to-fine (its coarse levels: under a third of a plane),
+            // with the mask binned alike.
+            const std::size_t coarse = coarse_pixels(config.max_cols, config.max_rows);
+            layout.coarse_radiographs = layout.total;
+            layout.total += align_up(std::size_t(config.max_views) * coarse * sizeof(float));
+            layout.coarse_masks = layout.total;
+            layout.total += align_up(std::size_t(config.max_views) * coarse);
+            // Sobel derivatives of each radiograph, at every level, for gradient correlation.
+            layout.radiograph_gradients = layout.total;
+            layout.total +=
+                align_up(std::size_t(config.max_views) * 2 *
+                         (std::size_t(config.max_cols) * std::size_t(config.max_rows) + coarse) * sizeof(float));
+            layout.band_sums = layout.total;
+            layout.total += align_up(similarity_band_bytes(config.max_rows));
+            if (config.histogram_bins != 0) {
+                layout.histograms = layout.total;
+                layout.total += align_up(similarity_histogram_bytes(config.threads, config.histogram_bins));
+            }
         }
     }
     if (config.slab_buffer_bytes != 0) {

@@ -21,7 +21,8 @@ struct RenderJob {
 inline constexpr int tile_side = 8;
 
 // Writes fan.cols * fan.rows floats to `image`. Each pixel is computed by one thread alone,
-// so the image is bitwise the same for any thread count.
+// so the image is bitwise the same for any thread count. job.method must be one this build holds
+// (features.hpp): the callers check it against the configuration, which holds no other.
 void render_image(const RenderJob &job, int threads, float *image);
 
 }  // namespace drr

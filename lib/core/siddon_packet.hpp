@@ -6,6 +6,7 @@
 // summed in double, where the scalar order of operations is the reference.
 #include <cstdint>
 
+#include "geometry.hpp"
 #include "siddon_walk.hpp"
 #include "volume.hpp"
 
@@ -28,5 +29,11 @@ SiddonPacketRead siddon_packet_read(const VoxelGrid &grid, const IndexBox &clip)
 // sums[r]: what the scalar walk sums for int16 HU voxels.
 void siddon_hu_packet_sums(const std::int16_t *voxels, SiddonPacketRead read, const SiddonWalk *walks, int count,
                            std::int64_t *sums);
+
+// Pixels a0..a1-1 of row b of `fan`'s image (row[a0..a1-1]): Siddon line integrals from the fan's
+// source clipped to `clip`, as packets when `read` (siddon_packet_read(grid, clip)) is not none,
+// else one walk per pixel; the same bits either way (siddon_image.cpp).
+void siddon_image_row(const VoxelGrid &grid, const IndexBox &clip, const RayFan &fan, SiddonPacketRead read, int b,
+                      int a0, int a1, float *row);
 
 }  // namespace drr

@@ -1,5 +1,6 @@
 #include "trilinear_packet.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -97,6 +98,20 @@ void trilinear_line_integrals(const TrilinearFan &fan, const double (*targets)[3
 void trilinear_line_integrals(const VoxelGrid &grid, const IndexBox &clip, double step_mm, const double source[3],
                               const double (*targets)[3], int count, double *integrals) {
     trilinear_line_integrals(prepare_trilinear_fan(grid, clip, step_mm, source), targets, count, integrals);
+}
+
+void trilinear_image_row(const TrilinearFan &fan, const RayFan &image, int b, int a0, int a1, float *row) {
+    for (int a = a0; a < a1; a += trilinear_packet_rays) {
+        const int count = std::min(trilinear_packet_rays, a1 - a);
+        double targets[trilinear_packet_rays][3];
+        double integrals[trilinear_packet_rays];
+        for (int r = 0; r < count; ++r)
+            for (int i = 0; i < 3; ++i)  // image.pixel(a + r, b), as Eigen evaluates it
+                targets[r][i] =
+                    image.first_pixel[i] + double(a + r) * image.col_step[i] + double(b) * image.row_step[i];
+        trilinear_line_integrals(fan, targets, count, integrals);
+        for (int r = 0; r < count; ++r) row[a + r] = float(integrals[r]);
+    }
 }
 
 }  // namespace drr

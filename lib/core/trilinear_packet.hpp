@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "geometry.hpp"
 #include "trilinear_ray.hpp"
 #include "volume.hpp"
 
@@ -81,5 +82,9 @@ void trilinear_line_integrals(const TrilinearFan &fan, const double (*targets)[3
 // The same, preparing the fan for this call alone.
 void trilinear_line_integrals(const VoxelGrid &grid, const IndexBox &clip, double step_mm, const double source[3],
                               const double (*targets)[3], int count, double *integrals);
+
+// Pixels a0..a1-1 of row b of `image` (row[a0..a1-1]), rays from the source `fan` was prepared
+// for, in packets of trilinear_packet_rays.
+void trilinear_image_row(const TrilinearFan &fan, const RayFan &image, int b, int a0, int a1, float *row);
 
 }  // namespace drr

@@ -49,7 +49,8 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out);
 Status scan_voxels(const VoxelGrid &grid, double air_threshold_hu, double mu_water_per_mm, IndexBox *out);
 
 // Fingerprint of a CT as its line integrals see it: dimensions, spacing, origin, voxel type,
-// every voxel's bytes, mu of water and the air threshold. One pass over the voxels.
+// every voxel's bytes, mu of water and the air threshold. One pass over the voxels. Light field
+// only (ct_fingerprint.cpp).
 std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, double air_threshold_hu);
 
 // The box in mm (voxel faces) of the voxels in `box`.

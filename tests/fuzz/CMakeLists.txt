@@ -19,9 +19,18 @@ function(drr_fuzz_target name source)
   endif()
 endfunction()
 
-drr_fuzz_target(render fuzz_render.cpp LIBS drr::drr
-  EXPECT "render siddon raw" "render siddon gantry" "render trilinear raw" "render trilinear gantry")
-drr_fuzz_target(slab fuzz_slab.cpp LIBS drr::drr EXPECT "slab attach")
+# The render corpus was grown on full builds, whose configurations take any feature bits: a build
+# without Siddon or trilinear refuses most of its inputs (checked as refusals) and need reach only
+# some accepted render; the slab target needs Siddon to build slabs.
+if(DRR_WITH_SIDDON AND DRR_WITH_TRILINEAR)
+  drr_fuzz_target(render fuzz_render.cpp LIBS drr::drr
+    EXPECT "render siddon raw" "render siddon gantry" "render trilinear raw" "render trilinear gantry")
+elseif(DRR_WITH_SIDDON OR DRR_WITH_TRILINEAR)
+  drr_fuzz_target(render fuzz_render.cpp LIBS drr::drr)
+endif()
+if(DRR_WITH_SIDDON AND DRR_WITH_LIGHTFIELD)
+  drr_fuzz_target(slab fuzz_slab.cpp LIBS drr::drr EXPECT "slab attach")
+endif()
 if(DRR_BUILD_HOST_TOOLS)
   drr_fuzz_target(metaimage fuzz_metaimage.cpp LIBS drr_io drr::drr EXPECT "metaimage i16 volume" "metaimage f32 volume")
   drr_fuzz_target(scene fuzz_scene.cpp LIBS drr_tool_common EXPECT "scene")

@@ -47,7 +47,7 @@ extern "C" {
 #endif
 
 #define DRR_VERSION_MAJOR 0
-#define DRR_VERSION_MINOR 3
+#define DRR_VERSION_MINOR 4
 #define DRR_VERSION_PATCH 0
 /* MAJOR * 10000 + MINOR * 100 + PATCH, as drr_version_number() returns it. */
 #define DRR_VERSION_NUMBER (DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH)
@@ -112,10 +112,13 @@ typedef int32_t drr_status;
 #define DRR_ERR_CHECKSUM (-14)   /* a slab whose header or payload does not match its checksum: corrupt */
 #define DRR_ERR_TRUNCATED (-15)  /* a slab shorter than its header says */
 
-/* Feature bits of drr_config.features: what the scene needs. */
+/* Feature bits of drr_config.features: what the scene needs. A build of the library may leave
+ * features out (CMake options DRR_WITH_SIDDON, DRR_WITH_TRILINEAR, DRR_WITH_LIGHTFIELD,
+ * DRR_WITH_REGISTRATION): drr_compiled_features() says which it holds; a configuration asking for
+ * another is refused, and the calls of a feature left out return DRR_ERR_UNSUPPORTED. */
 #define DRR_FEATURE_SIDDON (1u << 0)    /* exact ray casting */
 #define DRR_FEATURE_TRILINEAR (1u << 1) /* fixed-step trilinear ray casting */
-#define DRR_FEATURE_LIGHTFIELD (1u << 2) /* light-field rendering from slabs, and slab building */
+#define DRR_FEATURE_LIGHTFIELD (1u << 2) /* light-field rendering, the slab calls (slices also need SIDDON) */
 #define DRR_FEATURE_REGISTRATION (1u << 3) /* drr_register(): buffers for one DRR per view */
 
 /* Rendering methods of drr_render(). */
@@ -141,7 +144,9 @@ typedef struct drr_config {
     int32_t max_views;         /* in: number of views, 1..DRR_MAX_VIEWS; view indices are 0..max_views-1 */
     int32_t max_cols;          /* in: largest detector width in pixels, 1..DRR_MAX_DETECTOR_PIXELS */
     int32_t max_rows;          /* in: largest detector height in pixels, 1..DRR_MAX_DETECTOR_PIXELS */
-    uint32_t features;         /* in: DRR_FEATURE_* bits, at least one; methods outside it are refused */
+    uint32_t features;         /* in: DRR_FEATURE_* bits, at least one, all of them in
+                                  drr_compiled_features() (else DRR_ERR_UNSUPPORTED); methods outside
+                                  it are refused */
     double trilinear_step_mm;  /* in: trilinear sampling step along the ray in mm; 0 = the volume's
                                   smallest voxel spacing; else DRR_MIN_SPACING_MM..DRR_MAX_COORDINATE_MM */
     uint64_t slab_buffer_bytes; /* in: with DRR_FEATURE_LIGHTFIELD, bytes of slab (header included)
@@ -201,8 +206,16 @@ const char *drr_status_string(drr_status status);
 uint32_t drr_version_number(void);
 
 /*
- * Exact bytes of context memory for a configuration, or 0 when the configuration is invalid
- * (drr_context_init() then says why). cfg: in, read only during the call.
+ * DRR_FEATURE_* bits of the features this build of the library holds: all four in a full build,
+ * fewer in a feature-trimmed one. Any call of a feature left out returns DRR_ERR_UNSUPPORTED
+ * (after the checks of its context and pointers), as it does for a context configured without it.
+ */
+uint32_t drr_compiled_features(void);
+
+/*
+ * Exact bytes of context memory for a configuration, or 0 when the configuration is invalid or
+ * asks for a feature this build left out (drr_context_init() then says why). cfg: in, read only
+ * during the call.
  */
 size_t drr_context_size(const drr_config *cfg);
 
