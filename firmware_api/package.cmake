@@ -4,6 +4,15 @@
 include(CMakePackageConfigHelpers)
 file(STRINGS include/drr/drr.h drr_slab_version_line REGEX "^#define DRR_SLAB_FORMAT_VERSION ")
 string(REGEX MATCH "[0-9]+" DRR_SLAB_FORMAT_VERSION "${drr_slab_version_line}")
+# The features this build holds (DRR_WITH_*), as the package states them: lower-case names.
+set(DRR_PACKAGE_FEATURES "")
+foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+  if(DRR_WITH_${feature})
+    string(TOLOWER ${feature} name)
+    list(APPEND DRR_PACKAGE_FEATURES ${name})
+  endif()
+endforeach()
+string(REPLACE ";" " " DRR_PACKAGE_FEATURES_PC "${DRR_PACKAGE_FEATURES}")
 
 install(TARGETS drr EXPORT drrTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -115,6 +115,8 @@ if(TARGET drr-timing)
       drr_timing_test(timing_no_${method} EXIT 2 ARGS --method ${method} --registrations 0)
     endif()
   endforeach()
+  # drr-context-sizes fails when a configuration of this build's features gets no size.
+  add_test(NAME context_sizes COMMAND ${CMAKE_CROSSCOMPILING_EMULATOR} $<TARGET_FILE:drr-context-sizes> --cols 64 --rows 64)
   set(bad_options "--bogus" "--views|3" "--renders" "--renders|5x" "--threads|0" "--method|fast" "--method|siddon|--slab|x.slab"
     "--method|lightfield|--slab|x.slab|--cols|64" "stray")
   set(index 0)

@@ -69,6 +69,44 @@ TEST_CASE("Context size grows with what the configuration holds, and init refuse
     std::free(memory);
 }
 
+TEST_CASE("drr_context_size holds what the scene needs and no more" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD | DRR_FEATURE_REGISTRATION)) {
+    const auto size = [](uint32_t features, int views, int threads = 2, int bins = 0, uint64_t slab_buffer = 0) {
+        drr_config cfg = make_config(threads, views, 512, 512, features);
+        cfg.histogram_bins = bins;
+        cfg.slab_buffer_bytes = slab_buffer;
+        const size_t bytes = drr_context_size(&cfg);
+        REQUIRE(bytes > 0);
+        return bytes;
+    };
+    const size_t plane = 512 * 512 * sizeof(float);
+    const uint32_t ray_cast = DRR_FEATURE_SIDDON, reg = DRR_FEATURE_REGISTRATION, lf = DRR_FEATURE_LIGHTFIELD;
+    // Ray casting alone: the state and the views, no image plane.
+    const size_t one_view = size(ray_cast, 1), two_views = size(ray_cast, 2);
+    CHECK(one_view < 16384);
+    CHECK(two_views - one_view < 1024);
+    if (compiled(DRR_FEATURE_TRILINEAR)) CHECK(size(ray_cast | DRR_FEATURE_TRILINEAR, 1) == one_view);
+    // Registration: per view a DRR, two derivative planes and the binned levels, just over 4 planes.
+    const size_t registration_one = size(ray_cast | reg, 1) - one_view;
+    const size_t registration_two = size(ray_cast | reg, 2) - two_views;
+    CHECK(registration_one > 4 * plane);
+    CHECK(registration_one < 5 * plane);
+    CHECK(registration_two > 2 * registration_one - 16384);
+    CHECK(registration_two < 2 * registration_one);
+    // Mutual information: a joint histogram per thread, bins^2 counts each.
+    const size_t histograms_2 = size(ray_cast | reg, 1, 2, 32) - size(ray_cast | reg, 1, 2);
+    const size_t histograms_4 = size(ray_cast | reg, 1, 4, 32) - size(ray_cast | reg, 1, 4);
+    CHECK(histograms_2 >= 2 * 32 * 32 * sizeof(uint32_t));
+    CHECK(histograms_4 >= 2 * histograms_2 - 128);
+    CHECK(histograms_4 <= 2 * histograms_2 + 128);
+    // Light fields: borrowed slabs cost a slot per view; loaded ones their buffers, 64-byte aligned.
+    const size_t borrowed = size(lf, 2);
+    CHECK(borrowed - two_views < 2 * 1024);
+    const uint64_t slab = 225u * 1024 * 1024 + 17;
+    CHECK(size(lf, 2, 2, 0, slab) - borrowed == 2 * ((slab + 63) / 64 * 64));
+    CHECK(size(lf | reg, 2) - borrowed == registration_two);
+}
+
 TEST_CASE("A copied context renders the same image" * needs(DRR_FEATURE_SIDDON)) {
     const int n = 32;
     const auto voxels = textured_phantom(n);

@@ -30,6 +30,7 @@ for kind in static shared; do
   cc -std=c99 -O2 -Wall -Wextra -Werror $(pkg-config --cflags drr) \
     -DDRR_PACKAGE_VERSION="\"$(pkg-config --modversion drr)\"" \
     -DDRR_PACKAGE_SLAB_FORMAT_VERSION="$(pkg-config --variable=slab_format_version drr)" \
+    -DDRR_PACKAGE_FEATURES="\"$(pkg-config --variable=features drr)\"" \
     -o "$work/$kind/controller-pkg-config" "$root/firmware_api/examples/controller.c" \
     $(pkg-config --libs drr) -Wl,-rpath,"$(pkg-config --variable=libdir drr)" -lm
   "$work/$kind/controller-pkg-config"

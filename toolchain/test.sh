@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what the tests need, builds with g++ and with clang (warnings are errors) and runs
-# the whole test suite with both, then once more under ASan + UBSan (clang; toolchain/sanitize.sh),
+# the whole test suite with both, then builds the library with every combination of features and
+# tests six feature-trimmed firmware builds (toolchain/features.sh), then the whole suite once more
+# under ASan + UBSan (clang; toolchain/sanitize.sh),
 # then cross-builds the firmware for 64-bit and 32-bit Arm and runs its tests under qemu-user
 # (toolchain/cross.sh), and last installs the package and builds the example controller against
 # it (toolchain/package.sh).
@@ -16,6 +18,9 @@ ctest --test-dir "$root/build-gcc" --output-on-failure --timeout 600
 echo "== clang: build and test"
 CC=clang CXX=clang++ "$root/toolchain/build.sh" "$root/build-clang"
 ctest --test-dir "$root/build-clang" --output-on-failure --timeout 600
+
+echo "== feature-trimmed builds (g++): library sizes, and the tests of six trimmed firmware builds"
+"$root/toolchain/features.sh" "$root/build-features"
 
 echo "== clang, AddressSanitizer + UndefinedBehaviorSanitizer: build and test"
 "$root/toolchain/sanitize.sh" "$root/build-asan"

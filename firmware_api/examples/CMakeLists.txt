@@ -9,5 +9,7 @@ add_executable(controller controller.c)
 target_link_libraries(controller PRIVATE drr::drr m)
 set_target_properties(controller PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 # What the package says of itself, which the program checks against drr.h and the library.
+string(REPLACE ";" " " package_features "${drr_FEATURES}")
 target_compile_definitions(controller PRIVATE DRR_PACKAGE_VERSION="${drr_VERSION}"
-                                              DRR_PACKAGE_SLAB_FORMAT_VERSION=${drr_SLAB_FORMAT_VERSION})
+                                              DRR_PACKAGE_SLAB_FORMAT_VERSION=${drr_SLAB_FORMAT_VERSION}
+                                              DRR_PACKAGE_FEATURES="${package_features}")

@@ -3,8 +3,8 @@
  * at a couch error, and the registration that finds the correction. All memory is set up before
  * the first DRR; nothing after that allocates. Exit status 0 when the pose is found and the
  * versions agree. The build passes what the package says of itself, DRR_PACKAGE_VERSION (the
- * package's version string) and DRR_PACKAGE_SLAB_FORMAT_VERSION, which must equal what drr.h and
- * the linked library say. */
+ * package's version string), DRR_PACKAGE_SLAB_FORMAT_VERSION and DRR_PACKAGE_FEATURES (the names
+ * of the features it was built with), which must equal what drr.h and the linked library say. */
 #define _POSIX_C_SOURCE 200112L /* posix_memalign */
 #include <math.h>
 #include <stdio.h>
@@ -48,10 +48,25 @@ static void make_ct(void) {
             }
 }
 
+/* The names of the features the linked library holds, as the package writes them. */
+static void compiled_feature_names(char *out, size_t size) {
+    static const char *const names[4] = {"siddon", "trilinear", "lightfield", "registration"};
+    static const uint32_t bits[4] = {DRR_FEATURE_SIDDON, DRR_FEATURE_TRILINEAR, DRR_FEATURE_LIGHTFIELD,
+                                     DRR_FEATURE_REGISTRATION};
+    int k;
+    out[0] = '\0';
+    for (k = 0; k < 4; ++k)
+        if ((drr_compiled_features() & bits[k]) != 0 && strlen(out) + strlen(names[k]) + 2 <= size) {
+            if (out[0] != '\0') strcat(out, " ");
+            strcat(out, names[k]);
+        }
+}
+
 static int versions_agree(drr_context *ctx) {
     drr_slab_info info;
     unsigned char header[DRR_SLAB_HEADER_BYTES];
     drr_search_space search = {{-1, -1, -1, -1, -1, -1}, {1, 1, 1, 1, 1, 1}};
+    char features[64];
     int agree = 1;
     printf("drr.h %s (%d), library %u, package %s; slab format: drr.h %d, package %d", HEADER_VERSION,
            DRR_VERSION_NUMBER, (unsigned)drr_version_number(), DRR_PACKAGE_VERSION, DRR_SLAB_FORMAT_VERSION,
@@ -59,6 +74,9 @@ static int versions_agree(drr_context *ctx) {
     agree &= drr_version_number() == DRR_VERSION_NUMBER;
     agree &= strcmp(DRR_PACKAGE_VERSION, HEADER_VERSION) == 0;
     agree &= DRR_PACKAGE_SLAB_FORMAT_VERSION == DRR_SLAB_FORMAT_VERSION;
+    compiled_feature_names(features, sizeof features);
+    printf("; features: package \"%s\", library \"%s\"", DRR_PACKAGE_FEATURES, features);
+    agree &= strcmp(DRR_PACKAGE_FEATURES, features) == 0;
     /* The slab format the library writes: plan a slab header and read it back. */
     if (!ok(drr_slab_plan(ctx, 0, &search, 20.0, 4.0, DRR_SLAB_F32, &info), "drr_slab_plan") ||
         !ok(drr_slab_write_header(&info, header, sizeof header), "drr_slab_write_header") ||

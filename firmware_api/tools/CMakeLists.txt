@@ -14,3 +14,9 @@ add_executable(drr-timing
 target_include_directories(drr-timing PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host_tools)
 target_link_libraries(drr-timing PRIVATE drr::drr drr_phantom OpenMP::OpenMP_CXX)
 install(TARGETS drr-timing RUNTIME DESTINATION bin)
+
+# drr-context-sizes: drr_context_size() of typical scenes (README.md, "Leaving features out").
+add_executable(drr-context-sizes context_sizes.cpp timing_context.cpp timing_options.cpp timing_scene.cpp)
+target_include_directories(drr-context-sizes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host_tools)
+target_link_libraries(drr-context-sizes PRIVATE drr::drr drr_phantom)
+install(TARGETS drr-context-sizes RUNTIME DESTINATION bin)

@@ -5,9 +5,7 @@
 #include <cstring>
 
 namespace drr::timing {
-namespace {
 
-// A whole decimal number in lo..hi, nothing before or after it.
 bool parse_int(const char *text, long lo, long hi, int &out) {
     if (text == nullptr || *text == '\0') return false;
     errno = 0;
@@ -17,8 +15,6 @@ bool parse_int(const char *text, long lo, long hi, int &out) {
     out = int(value);
     return true;
 }
-
-}  // namespace
 
 uint32_t feature_of(int32_t method) {
     return method == DRR_METHOD_SIDDON      ? DRR_FEATURE_SIDDON

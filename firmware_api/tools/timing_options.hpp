@@ -28,6 +28,10 @@ struct TimingOptions {
 
 enum class ParseOutcome { run, help, usage_error };
 
+// A whole decimal number in lo..hi, nothing before or after it, into `out`; false (out untouched)
+// for anything else.
+bool parse_int(const char *text, long lo, long hi, int &out);
+
 // Parses argv into `out`; on a usage error `error` says why.
 ParseOutcome parse_options(int argc, const char *const *argv, TimingOptions &out, std::string &error);
 

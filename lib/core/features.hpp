@@ -3,9 +3,10 @@
 // DRR_WITH_LIGHTFIELD and DRR_WITH_REGISTRATION options, passed as 0/1 definitions (lib/CMakeLists.txt).
 // A feature left out is not compiled at all: its source files are not in the build, the few calls
 // into it from shared code sit in `if constexpr` branches on these constants (a discarded branch
-// references nothing, so a stray call fails to link), and what the C API reaches of it is answered
-// by <feature>_off.cpp with Status::unsupported. A configuration that asks for a feature left out
-// is refused (check_config).
+// references nothing, so a stray call fails to link), and what the C API reaches of light fields
+// and registration is answered by lightfield_off.cpp and registration_off.cpp with
+// Status::unsupported. A configuration that asks for a feature left out is refused (check_config),
+// so a method left out never reaches a kernel: drr_render() refuses it as not configured.
 #include <cstdint>
 
 #include "types.hpp"
