@@ -48,11 +48,16 @@ foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
 endforeach()
 target_compile_definitions(test_api PRIVATE DRR_EXPECTED_FEATURES=${expected_features}u)
 
-# The library holds the code of exactly the features it was built with: marker functions of each
-# feature are in libdrr iff its DRR_WITH_* option is on (feature_symbols.cmake, with nm).
+# The library holds the code of exactly the features it was built with: each feature file's object
+# and marker function are in libdrr iff its DRR_WITH_* option is on (feature_symbols.cmake, with nm).
+set(feature_sources_args "")
+foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+  get_target_property(sources drr_core DRR_FEATURE_SOURCES_${feature})
+  string(REPLACE ";" "|" sources "${sources}")
+  list(APPEND feature_sources_args -DWITH_${feature}=${DRR_WITH_${feature}} "-DSOURCES_${feature}=${sources}")
+endforeach()
 add_test(NAME feature_symbols COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:drr>
-  -DWITH_SIDDON=${DRR_WITH_SIDDON} -DWITH_TRILINEAR=${DRR_WITH_TRILINEAR} -DWITH_LIGHTFIELD=${DRR_WITH_LIGHTFIELD}
-  -DWITH_REGISTRATION=${DRR_WITH_REGISTRATION} -P ${CMAKE_CURRENT_SOURCE_DIR}/feature_symbols.cmake)
+  ${feature_sources_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/feature_symbols.cmake)
 if(NOT DRR_SANITIZE)
   drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
 endif()

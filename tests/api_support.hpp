@@ -36,6 +36,17 @@ inline int32_t method_of(uint32_t feature) {
                                               : DRR_METHOD_LIGHTFIELD;
 }
 
+// The ray casters of this build (Siddon, trilinear: those that need no slab), as feature bits and
+// as methods; cases that hold for either run with each the build has.
+inline uint32_t ray_cast_features() { return drr_compiled_features() & (DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR); }
+inline std::vector<int32_t> ray_cast_methods() {
+    std::vector<int32_t> methods;
+    for (uint32_t f : {DRR_FEATURE_SIDDON, DRR_FEATURE_TRILINEAR})
+        if (compiled(f)) methods.push_back(method_of(f));
+    return methods;
+}
+inline doctest::skip needs_a_ray_caster() { return doctest::skip(ray_cast_features() == 0); }
+
 // 64-byte aligned memory for a context, freed with the object.
 struct ContextMemory {
     void *bytes = nullptr;

@@ -122,12 +122,13 @@ TEST_CASE("The counter sees heap calls of this thread and of OpenMP's threads") 
     CHECK(in_team >= 2);
 }
 
-TEST_CASE("After init, no call allocates: set volume, set view, render, errors" *
-          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
+TEST_CASE("After init, no call allocates: set volume, set view, render, errors" * needs_a_ray_caster()) {
     const int n = 40;
     const auto voxels = textured_phantom(n);
     for (int threads : {1, 2, 4}) {
-        const drr_config cfg = make_config(threads, 3, 64, 48, DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR);
+        const drr_config cfg = make_config(threads, 3, 64, 48, ray_cast_features());
+        const std::vector<int32_t> methods = ray_cast_methods();  // before counting: it allocates
+        const int32_t method = methods.front();
         const size_t size = drr_context_size(&cfg);
         void *memory = std::aligned_alloc(64, size);
         drr_context *ctx = nullptr;
@@ -147,13 +148,10 @@ TEST_CASE("After init, no call allocates: set volume, set view, render, errors" 
                 CHECK(drr_set_view(ctx, v, &views[v]) == DRR_OK);
             }
             for (int repeat = 0; repeat < 3; ++repeat)
-                for (int v = 0; v < 3; ++v) {
-                    CHECK(drr_render(ctx, v, DRR_METHOD_SIDDON, &pose, image.data(), image.size()) == DRR_OK);
-                    CHECK(drr_render(ctx, v, DRR_METHOD_TRILINEAR, &pose, image.data(), image.size()) == DRR_OK);
-                }
-            CHECK(drr_render(ctx, 0, DRR_METHOD_SIDDON, &bad_pose, image.data(), image.size()) ==
-                  DRR_ERR_NOT_FINITE);
-            CHECK(drr_render(ctx, 0, DRR_METHOD_SIDDON, &pose, image.data(), 3) == DRR_ERR_MEMORY);
+                for (int v = 0; v < 3; ++v)
+                    for (int32_t m : methods) CHECK(drr_render(ctx, v, m, &pose, image.data(), image.size()) == DRR_OK);
+            CHECK(drr_render(ctx, 0, method, &bad_pose, image.data(), image.size()) == DRR_ERR_NOT_FINITE);
+            CHECK(drr_render(ctx, 0, method, &pose, image.data(), 3) == DRR_ERR_MEMORY);
             CHECK(drr_set_view(ctx, 5, &views[0]) == DRR_ERR_CAPACITY);
             (void)drr_status_string(DRR_ERR_RANGE);
             (void)drr_context_size(&cfg);
@@ -254,13 +252,15 @@ TEST_CASE("After init, no light-field call allocates: slab building, attach, chu
 }
 
 TEST_CASE("After init, registration allocates nothing: every measure, optimizer and level, budgets, refusals" *
-          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION)) {
+          doctest::skip(ray_cast_features() == 0 || !compiled(DRR_FEATURE_REGISTRATION))) {
+    const int32_t method = ray_cast_methods().front();  // Siddon where the build has it
+    const uint32_t ray_caster = method == DRR_METHOD_SIDDON ? DRR_FEATURE_SIDDON : DRR_FEATURE_TRILINEAR;
     const int n = 24;
     const auto voxels = textured_phantom(n);
     const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
     for (int threads : {1, 2}) {
         // 64 x 48 pixels: room for two binned levels (32 x 24 and 16 x 12 is too small: 2 levels run).
-        drr_config cfg = make_config(threads, 2, 64, 48, DRR_FEATURE_SIDDON | DRR_FEATURE_REGISTRATION);
+        drr_config cfg = make_config(threads, 2, 64, 48, ray_caster | DRR_FEATURE_REGISTRATION);
         cfg.histogram_bins = 24;
         const size_t size = drr_context_size(&cfg);
         void *memory = std::aligned_alloc(64, size);
@@ -271,7 +271,7 @@ TEST_CASE("After init, registration allocates nothing: every measure, optimizer 
         drr_register_params p;
         std::memset(&p, 0, sizeof p);
         p.struct_size = sizeof p;
-        p.method = DRR_METHOD_SIDDON;
+        p.method = method;
         p.views = 2;
         p.optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
         p.levels = 1;
@@ -291,7 +291,7 @@ TEST_CASE("After init, registration allocates nothing: every measure, optimizer 
                 drr_view view;
                 CHECK(drr_view_from_gantry(300.0, 450.0, v == 0 ? -45.0 : 45.0, 64, 48, 1.5, &view) == DRR_OK);
                 CHECK(drr_set_view(ctx, v, &view) == DRR_OK);
-                CHECK(drr_render(ctx, v, DRR_METHOD_SIDDON, &truth, images[v].data(), images[v].size()) == DRR_OK);
+                CHECK(drr_render(ctx, v, method, &truth, images[v].data(), images[v].size()) == DRR_OK);
             }
             for (int32_t measure : {DRR_MEASURE_NCC, DRR_MEASURE_GRADIENT_CORRELATION, DRR_MEASURE_MUTUAL_INFORMATION})
                 for (int32_t optimizer : {DRR_OPTIMIZER_BEST_NEIGHBOUR, DRR_OPTIMIZER_NELDER_MEAD})

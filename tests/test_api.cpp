@@ -11,11 +11,9 @@ using namespace drr::test;
 
 namespace {
 
-constexpr uint32_t both_methods = DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR;
-
 std::vector<float> render_with_threads(int threads, const std::vector<int16_t> &voxels, int n, int32_t method,
                                        double gantry, const drr_pose &pose) {
-    const drr_config cfg = make_config(threads, 2, 61, 47, both_methods);
+    const drr_config cfg = make_config(threads, 2, 61, 47, ray_cast_features());
     ContextMemory mem(cfg);
     const drr_volume vol = describe_volume(n, 3.0, DRR_VOXEL_I16_HU, voxels.data());
     const double iso[3] = {2.0, -1.0, 3.0};
@@ -30,12 +28,11 @@ std::vector<float> render_with_threads(int threads, const std::vector<int16_t> &
 
 }  // namespace
 
-TEST_CASE("Images are bitwise identical for 1 to 16 threads, both methods" *
-          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
+TEST_CASE("Images are bitwise identical for 1 to 16 threads, each ray caster" * needs_a_ray_caster()) {
     const int n = 48;
     const auto voxels = textured_phantom(n);
     const drr_pose pose = {4.0, -3.0, 10.0, 5.0, -2.0, 7.0};
-    for (int32_t method : {DRR_METHOD_SIDDON, DRR_METHOD_TRILINEAR}) {
+    for (int32_t method : ray_cast_methods()) {
         for (double gantry : {0.0, 37.0, 90.0}) {
             const std::vector<float> one = render_with_threads(1, voxels, n, method, gantry, pose);
             double total = 0;
@@ -150,15 +147,14 @@ TEST_CASE("The gantry shorthand follows the convention of DESIGN.md") {
     CHECK(v.pixel_mm[1] == 0.5);
 }
 
-TEST_CASE("Rendering through drr.h matches the closed form of a water box" *
-          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR)) {
+TEST_CASE("Rendering through drr.h matches the closed form of a water box, each ray caster" * needs_a_ray_caster()) {
     // 20 x 20 x 20 voxels of 2 mm, water box of voxels 5..14 on every axis: 20 mm thick.
     const int n = 20;
     std::vector<int16_t> voxels(n * n * n, -1000);
     for (int k = 5; k < 15; ++k)
         for (int j = 5; j < 15; ++j)
             for (int i = 5; i < 15; ++i) voxels[(k * n + j) * n + i] = 0;
-    const drr_config cfg = make_config(1, 1, 3, 3, both_methods);
+    const drr_config cfg = make_config(1, 1, 3, 3, ray_cast_features());
     ContextMemory mem(cfg);
     const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
     REQUIRE(drr_set_volume(mem.ctx, &vol, origin_point()) == DRR_OK);
@@ -166,14 +162,15 @@ TEST_CASE("Rendering through drr.h matches the closed form of a water box" *
     REQUIRE(drr_view_from_gantry(1000.0, 1500.0, 0.0, 3, 3, 0.3, &view) == DRR_OK);
     REQUIRE(drr_set_view(mem.ctx, 0, &view) == DRR_OK);
     const drr_pose identity = {0, 0, 0, 0, 0, 0};
-    std::vector<float> image(9);
-    REQUIRE(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &identity, image.data(), image.size()) == DRR_OK);
-    CHECK(image[4] == doctest::Approx(0.02 * 20.0).epsilon(1e-6));
-    REQUIRE(drr_render(mem.ctx, 0, DRR_METHOD_TRILINEAR, &identity, image.data(), image.size()) == DRR_OK);
-    // The trilinear field ramps over one voxel at each face: the central ray still integrates 20 mm of water.
-    CHECK(image[4] == doctest::Approx(0.02 * 20.0).epsilon(1e-3));
     // Moving the CT 30 mm along x takes the box (x within +-10 mm) off the central ray, which runs along z.
     const drr_pose shifted = {0, 0, 0, 30.0, 0, 0};
-    REQUIRE(drr_render(mem.ctx, 0, DRR_METHOD_SIDDON, &shifted, image.data(), image.size()) == DRR_OK);
-    CHECK(image[4] == 0.0f);
+    for (int32_t method : ray_cast_methods()) {
+        CAPTURE(method);
+        std::vector<float> image(9);
+        REQUIRE(drr_render(mem.ctx, 0, method, &identity, image.data(), image.size()) == DRR_OK);
+        // The trilinear field ramps over one voxel at each face: the central ray still integrates 20 mm of water.
+        CHECK(image[4] == doctest::Approx(0.02 * 20.0).epsilon(method == DRR_METHOD_SIDDON ? 1e-6 : 1e-3));
+        REQUIRE(drr_render(mem.ctx, 0, method, &shifted, image.data(), image.size()) == DRR_OK);
+        CHECK(image[4] == 0.0f);
+    }
 }

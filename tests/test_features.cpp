@@ -124,6 +124,9 @@ TEST_CASE("Without light fields every slab call is DRR_ERR_UNSUPPORTED and write
     CHECK_FALSE(read.written());
 
     Unwritten<uint64_t> fingerprint;
+    // As a full build answers a context configured without light fields: the pointer first.
+    expect_refused(scene.mem, DRR_ERR_ARGUMENT, "fingerprint to NULL",
+                   [&] { return drr_ct_fingerprint(ctx, nullptr); });
     expect_refused(scene.mem, DRR_ERR_UNSUPPORTED, "fingerprint",
                    [&] { return drr_ct_fingerprint(ctx, &fingerprint.value); });
     CHECK_FALSE(fingerprint.written());

@@ -7,7 +7,10 @@
 
 namespace drr {
 
-Status Context::ct_fingerprint(std::uint64_t *) const { return Status::unsupported; }
+// As context_slab.cpp checks it: the output pointer before the feature.
+Status Context::ct_fingerprint(std::uint64_t *out) const {
+    return out == nullptr ? Status::argument : Status::unsupported;
+}
 Status Context::plan_slab(int, const SearchSpace &, const SlabSampling &, SlabValueType, SlabHeader *) const {
     return Status::unsupported;
 }

@@ -207,8 +207,11 @@ uint32_t drr_version_number(void);
 
 /*
  * DRR_FEATURE_* bits of the features this build of the library holds: all four in a full build,
- * fewer in a feature-trimmed one. Any call of a feature left out returns DRR_ERR_UNSUPPORTED
- * (after the checks of its context and pointers), as it does for a context configured without it.
+ * fewer in a feature-trimmed one. A call of a feature left out returns what it returns for a
+ * context configured without the feature (DRR_ERR_UNSUPPORTED once the context and pointers are
+ * checked). The slab calls that take no context (drr_slab_checksum(), drr_slab_encode_values(),
+ * drr_slab_write_header(), drr_slab_read_header()) return DRR_ERR_UNSUPPORTED in a build without
+ * light fields once their pointers and lengths are checked.
  */
 uint32_t drr_compiled_features(void);
 
