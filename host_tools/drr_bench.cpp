@@ -182,8 +182,10 @@ int main(int argc, char **argv) {
     Options o;
     CLI::App app{"drr-bench: ms per DRR for each method and thread count (median of repeats), speed-up and "
                  "parallel efficiency, optionally beside Plastimatch's drr. Prints Markdown."};
-    app.add_option("--ct", o.ct, "CT as MetaImage; without it, the default torso phantom (256^3 at 2 mm)")
-        ->check(CLI::ExistingFile);
+    app.add_option("--ct", o.ct,
+                   "CT as MetaImage or a folder holding one DICOM CT series; without it, the default torso "
+                   "phantom (256^3 at 2 mm)")
+        ->check(CLI::ExistingPath);
     app.add_option("--units", o.units, "what the CT's voxels hold: hu or mu")->capture_default_str();
     app.add_option("--mu-water", o.mu_water, "mu of water per mm (0: 0.02; Plastimatch uses 0.022)")
         ->capture_default_str();

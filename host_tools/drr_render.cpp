@@ -129,8 +129,9 @@ int main(int argc, char **argv) {
         ->check(CLI::ExistingFile);
     auto *ct = app.add_option("--ct", o.ct,
                               "CT as MetaImage (.mha, or .mhd + raw; MET_SHORT or MET_FLOAT, compressed or "
-                              "not); without it, the embedded default torso phantom (256^3 at 2 mm)")
-                   ->check(CLI::ExistingFile);
+                              "not) or a folder holding one DICOM CT series; without it, the embedded default "
+                              "torso phantom (256^3 at 2 mm)")
+                   ->check(CLI::ExistingPath);
     std::vector<CLI::Option *> scene_options{ct};
     scene_options.push_back(
         app.add_option("--isocenter", o.isocenter, "x,y,z: CT point put at the isocentre (default: volume centre)"));

@@ -22,6 +22,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "dicom_support.hpp"
 #include "io/metaimage.hpp"
 #include "io/tiff.hpp"
 
@@ -84,6 +85,47 @@ TEST_CASE("drr-phantom and drr-render: a water box gives mu_water times its thic
         CHECK(image.pixels[3 * 9 + 4] == doctest::Approx(0.02 * 32.0).epsilon(tolerance));
         CHECK(fs::file_size(dir / "drr.png") > 50);
     }
+}
+
+TEST_CASE("drr-render --ct SERIES_FOLDER: a DICOM series renders as the same CT in MetaImage, bit for bit") {
+    Workdir dir;
+    // An asymmetric CT (soft tissue with a bone block off-centre), as MetaImage and as DICOM slices.
+    drr::io::Volume ct;
+    ct.dims = {24, 20, 16};
+    ct.spacing_mm = {2.0, 1.5, 2.5};
+    ct.origin_mm = {-23.0, -14.25, -18.75};
+    ct.i16.assign(ct.voxel_count(), -1000);
+    for (int k = 2; k < 14; ++k)
+        for (int j = 3; j < 17; ++j)
+            for (int i = 2; i < 22; ++i)
+                ct.i16[(std::size_t(k) * 20 + j) * 24 + i] = int16_t(i > 15 && j < 8 ? 900 : 20 + (i * 7 + k) % 30);
+    drr::io::write_metaimage(dir / "ct.mha", ct, true);
+    fs::create_directories(dir / "series");
+    const std::size_t plane = 24 * 20;
+    for (int k = 0; k < 16; ++k) {
+        drr::test::DicomSlice s;
+        s.position = {ct.origin_mm[0], ct.origin_mm[1], ct.origin_mm[2] + 2.5 * k};
+        s.pixel_spacing = {1.5, 2.0};
+        s.rows = 20;
+        s.columns = 24;
+        s.intercept = -1024.0;
+        for (std::size_t n = 0; n < plane; ++n) s.stored.push_back(int16_t(ct.i16[k * plane + n] + 1024));
+        REQUIRE(drr::test::write_dicom_slice(dir / ("series/CT." + std::to_string(15 - k)), s));
+    }
+    for (const std::string &ct_path : {dir / "ct.mha", dir / "series"}) {
+        const Result rendered =
+            run(render_tool + " --ct " + ct_path + " --size 40x32 --pixel 1.5 --gantry 30 -o " + ct_path + ".tif");
+        REQUIRE_MESSAGE(rendered.exit_code == 0, rendered.output);
+    }
+    const drr::io::Image from_mha = drr::io::read_tiff_image(dir / "ct.mha.tif");
+    const drr::io::Image from_dicom = drr::io::read_tiff_image(dir / "series.tif");
+    REQUIRE(from_dicom.pixels.size() == from_mha.pixels.size());
+    CHECK(*std::max_element(from_mha.pixels.begin(), from_mha.pixels.end()) > 0.5f);
+    CHECK(from_dicom.pixels == from_mha.pixels);
+    // A DICOM series holds HU: --units mu is refused, naming the folder.
+    const Result mu = run(render_tool + " --ct " + dir / "series" + " --units mu -o " + dir / "mu.tif");
+    CHECK(mu.exit_code != 0);
+    CHECK(mu.output.find("DICOM CT series holds HU") != std::string::npos);
 }
 
 TEST_CASE("drr-render --units mu and --mu-water change the values as the formula says") {

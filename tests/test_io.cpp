@@ -23,26 +23,13 @@
 #include "io/metaimage.hpp"
 #include "io/preview.hpp"
 #include "io/tiff.hpp"
+#include "temp_dir.hpp"
 
 using namespace drr::io;
+using drr::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
-
-// A fresh folder per test case (and process: ctest runs test cases in parallel), removed at the end.
-struct TempDir {
-    fs::path dir;
-    explicit TempDir(const std::string &name) {
-        dir = fs::temp_directory_path() / ("drr_test_io_" + name + "_" + std::to_string(::getpid()));
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(dir, ec);
-    }
-    std::string file(const std::string &name) const { return (dir / name).string(); }
-};
 
 void write_file(const std::string &path, const std::string &bytes) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);

@@ -12,6 +12,7 @@ packages=(
   doctest-dev                                    # tests/
   libtiff-dev libpng-dev zlib1g-dev libcli11-dev # host_tools/
   nlohmann-json3-dev                             # host_tools/: scene files
+  libdcmtk-dev                                   # host_tools/: DICOM CT series
 )
 while (($# > 0)); do
   case "$1" in

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "io/dicom_series.hpp"
 #include "io/file_error.hpp"
 #include "io/metaimage.hpp"
 #include "phantom/torso.hpp"
@@ -82,6 +83,12 @@ CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, do
         ct.voxels = phantom::make_torso({256, 256, 256}, {2.0, 2.0, 2.0});
         ct.description = "default torso phantom 256x256x256 at 2 mm";
         units = Units::hu;
+    } else if (io::is_directory(path)) {
+        // A DICOM CT series: its voxels are HU by definition (rescaled by slope and intercept).
+        if (units != Units::hu) throw io::FileError(path, "a DICOM CT series holds HU, not mu (leave --units hu)");
+        ct.voxels = io::read_dicom_series(path);
+        ct.description = path + " (DICOM series, " + std::to_string(ct.voxels.dims[2]) + " slices)";
+        check_finite(ct.voxels, path);
     } else {
         ct.voxels = io::read_metaimage(path);
         ct.description = path;

@@ -20,11 +20,12 @@ struct CtInput {
     std::string description;  // where it came from, for messages
 };
 
-// Reads `path` (MetaImage), or makes the default torso phantom (256^3 at 2 mm) when path is
-// empty. int16 files in HU are passed as they are; float files in HU become int16 HU when every
-// value is a whole number within int16 (no loss), else mu with mu_water; files in mu are used as
-// mu (int16 ones converted to float).
-// Throws io::FileError for a file that cannot be read, or a float file with a NaN or infinite voxel.
+// Reads `path` (a MetaImage file, or a folder holding one DICOM CT series: io/dicom_series.hpp,
+// always HU), or makes the default torso phantom (256^3 at 2 mm) when path is empty. int16 files
+// in HU are passed as they are; float files and series in HU become int16 HU when every value is a
+// whole number within int16 (no loss), else mu with mu_water; files in mu are used as mu (int16
+// ones converted to float); a series with --units mu is refused.
+// Throws io::FileError for a file or series that cannot be read, or a NaN or infinite voxel.
 // mu_water_per_mm: 0 for the library default. air_threshold_hu: 0 for the library default.
 CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, double air_threshold_hu);
 

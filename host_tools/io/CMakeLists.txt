@@ -1,6 +1,7 @@
-# drr_io: host-side file formats (MetaImage CT volumes, TIFF DRRs, PNG/TIFF previews).
+# drr_io: host-side file formats (MetaImage CT volumes, DICOM CT series, TIFF DRRs, PNG/TIFF previews).
 # Includes read "io/metaimage.hpp", so the include directory is host_tools/.
 add_library(drr_io STATIC
+  dicom_series.cpp
   metaimage_header.cpp
   metaimage_read.cpp
   metaimage_write.cpp
@@ -13,7 +14,10 @@ add_library(drr_io STATIC
 )
 target_include_directories(drr_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_features(drr_io PUBLIC cxx_std_17)
-# PUBLIC so that tests and tools can check files with the same libraries the writers use.
-target_link_libraries(drr_io PUBLIC TIFF::TIFF PNG::PNG ZLIB::ZLIB)
+# PUBLIC so that tests and tools can check files with the same libraries the writers use (the tests
+# write DICOM series with DCMTK too). DCMTK: dcmdata reads the files, dcmjpeg and dcmjpls decode
+# compressed pixel data (RLE is in dcmdata).
+find_package(DCMTK REQUIRED CONFIG)
+target_link_libraries(drr_io PUBLIC TIFF::TIFF PNG::PNG ZLIB::ZLIB DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls)
 # drr.h for its limits (DRR_MAX_DETECTOR_PIXELS bounds the TIFFs read); nothing of the core is linked.
 target_include_directories(drr_io PRIVATE $<TARGET_PROPERTY:drr::drr,INTERFACE_INCLUDE_DIRECTORIES>)

@@ -1,0 +1,272 @@
+#include "io/dicom_series.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <vector>
+
+// DCMTK: its configuration header first, then the data dictionary and the decoders of the
+// compressed transfer syntaxes that CT archives use (JPEG, JPEG-LS, RLE).
+#include <dcmtk/config/osconfig.h>
+#include <dcmtk/dcmdata/dcdeftag.h>
+#include <dcmtk/dcmdata/dcfilefo.h>
+#include <dcmtk/dcmdata/dcrledrg.h>
+#include <dcmtk/dcmdata/dcuid.h>
+#include <dcmtk/dcmjpeg/djdecode.h>
+#include <dcmtk/dcmjpls/djdecode.h>
+
+#include "io/file_error.hpp"
+
+namespace drr::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+// One slice as its header describes it; the pixels are read once the series is known to be whole.
+struct Slice {
+    std::string path;
+    std::string series;
+    std::array<double, 3> position{};       // Image Position (Patient), mm: centre of the first voxel
+    std::array<double, 6> orientation{};    // Image Orientation (Patient): row direction, column direction
+    std::array<double, 2> pixel_spacing{};  // Pixel Spacing: between rows (mm), between columns (mm)
+    int rows = 0, columns = 0;
+    double slope = 1.0, intercept = 0.0;
+    double depth = 0.0;  // position along the slice normal
+};
+
+std::string text(const std::array<double, 3> &v) {
+    std::ostringstream out;
+    out << v[0] << ", " << v[1] << ", " << v[2];
+    return out.str();
+}
+
+void register_decoders() {
+    static const bool registered = [] {
+        DJDecoderRegistration::registerCodecs();
+        DJLSDecoderRegistration::registerCodecs();
+        DcmRLEDecoderRegistration::registerCodecs();
+        return true;
+    }();
+    (void)registered;
+}
+
+std::string string_of(DcmDataset &data, const DcmTagKey &tag) {
+    OFString value;
+    if (data.findAndGetOFString(tag, value).bad()) return "";
+    return std::string(value.c_str());
+}
+
+// The N numbers of a decimal-string tag; throws naming the tag when it is absent, short or not finite.
+template <std::size_t N>
+std::array<double, N> numbers_of(DcmDataset &data, const DcmTagKey &tag, const char *name, const std::string &path) {
+    std::array<double, N> out{};
+    for (std::size_t i = 0; i < N; ++i) {
+        Float64 value = 0.0;
+        if (data.findAndGetFloat64(tag, value, static_cast<unsigned long>(i)).bad() || !std::isfinite(value))
+            throw FileError(
+                path, std::string(name) + " is missing or has fewer than " + std::to_string(N) + " finite values");
+        out[i] = value;
+    }
+    return out;
+}
+
+double optional_number(DcmDataset &data, const DcmTagKey &tag, double otherwise, const char *name,
+                       const std::string &path) {
+    if (!data.tagExistsWithValue(tag)) return otherwise;
+    Float64 value = 0.0;
+    if (data.findAndGetFloat64(tag, value).bad() || !std::isfinite(value))
+        throw FileError(path, std::string(name) + " is not a finite number");
+    return value;
+}
+
+int integer_of(DcmDataset &data, const DcmTagKey &tag, const char *name, const std::string &path) {
+    Uint16 value = 0;
+    if (data.findAndGetUint16(tag, value).bad()) throw FileError(path, std::string(name) + " is missing");
+    return value;
+}
+
+// Loads `path` into `file`; header_only leaves elements longer than 4 KiB (the pixels) on disk.
+void load(const std::string &path, bool header_only, DcmFileFormat &file) {
+    const Uint32 longest = header_only ? 4096 : DCM_MaxReadLength;
+    const OFCondition status = file.loadFile(path.c_str(), EXS_Unknown, EGL_noChange, longest);
+    if (status.bad()) throw FileError(path, std::string("not a DICOM file (") + status.text() + ")");
+}
+
+// The header of one file, checked to be a single-frame 16-bit grey CT image.
+Slice read_header(const std::string &path) {
+    DcmFileFormat file;
+    load(path, true, file);
+    DcmDataset &data = *file.getDataset();
+    const std::string sop_class = string_of(data, DCM_SOPClassUID), modality = string_of(data, DCM_Modality);
+    if (sop_class != UID_CTImageStorage || modality != "CT")
+        throw FileError(path, "not a CT image (SOP class '" + sop_class + "', modality '" + modality +
+                                  "'; a CT series holds CT Image Storage files of modality CT only)");
+    Slice s;
+    s.path = path;
+    s.series = string_of(data, DCM_SeriesInstanceUID);
+    if (s.series.empty()) throw FileError(path, "Series Instance UID is missing");
+    s.position = numbers_of<3>(data, DCM_ImagePositionPatient, "Image Position (Patient)", path);
+    s.orientation = numbers_of<6>(data, DCM_ImageOrientationPatient, "Image Orientation (Patient)", path);
+    s.pixel_spacing = numbers_of<2>(data, DCM_PixelSpacing, "Pixel Spacing", path);
+    if (!(s.pixel_spacing[0] > 0.0 && s.pixel_spacing[1] > 0.0))
+        throw FileError(path, "Pixel Spacing must be positive");
+    s.rows = integer_of(data, DCM_Rows, "Rows", path);
+    s.columns = integer_of(data, DCM_Columns, "Columns", path);
+    if (s.rows < 1 || s.columns < 1) throw FileError(path, "Rows and Columns must be at least 1");
+    if (integer_of(data, DCM_SamplesPerPixel, "Samples per Pixel", path) != 1 ||
+        integer_of(data, DCM_BitsAllocated, "Bits Allocated", path) != 16)
+        throw FileError(path, "pixels must be 16-bit grey (Samples per Pixel 1, Bits Allocated 16)");
+    if (optional_number(data, DCM_NumberOfFrames, 1.0, "Number of Frames", path) != 1.0)
+        throw FileError(path, "multi-frame images are not supported (one slice per file)");
+    s.slope = optional_number(data, DCM_RescaleSlope, 1.0, "Rescale Slope", path);
+    s.intercept = optional_number(data, DCM_RescaleIntercept, 0.0, "Rescale Intercept", path);
+    if (s.slope == 0.0) throw FileError(path, "Rescale Slope is 0");
+    const double tilt = optional_number(data, DCM_GantryDetectorTilt, 0.0, "Gantry/Detector Tilt", path);
+    if (std::abs(tilt) > 1e-3)
+        throw FileError(path, "gantry tilt of " + std::to_string(tilt) +
+                                  " degrees: tilted series are not supported (resample it to an untilted grid)");
+    return s;
+}
+
+// Reads slice s's pixels into `out` (rows x columns floats) as HU.
+void read_pixels(const Slice &s, float *out) {
+    DcmFileFormat file;
+    load(s.path, false, file);
+    DcmDataset &data = *file.getDataset();
+    register_decoders();
+    if (data.chooseRepresentation(EXS_LittleEndianExplicit, nullptr).bad() ||
+        !data.canWriteXfer(EXS_LittleEndianExplicit))
+        throw FileError(s.path, "its pixel data cannot be decoded (transfer syntax " +
+                                    std::string(DcmXfer(file.getDataset()->getOriginalXfer()).getXferName()) + ")");
+    const int bits_stored = integer_of(data, DCM_BitsStored, "Bits Stored", s.path);
+    const int representation = integer_of(data, DCM_PixelRepresentation, "Pixel Representation", s.path);
+    if (bits_stored < 1 || bits_stored > 16 || representation > 1)
+        throw FileError(s.path, "Bits Stored must be 1..16 and Pixel Representation 0 or 1");
+    const Uint16 *raw = nullptr;
+    unsigned long count = 0;
+    const std::size_t pixels = std::size_t(s.rows) * std::size_t(s.columns);
+    if (data.findAndGetUint16Array(DCM_PixelData, raw, &count).bad() || raw == nullptr || count < pixels)
+        throw FileError(s.path, "Pixel Data is missing or shorter than Rows x Columns");
+    // Stored values sit in the low Bits Stored bits; signed ones are two's complement there.
+    const std::uint32_t mask = bits_stored == 16 ? 0xffffu : (1u << bits_stored) - 1u;
+    const std::int32_t sign = std::int32_t(1) << (bits_stored - 1);
+    for (std::size_t n = 0; n < pixels; ++n) {
+        std::int32_t value = std::int32_t(raw[n] & mask);
+        if (representation == 1 && (value & sign) != 0) value -= std::int32_t(mask) + 1;
+        out[n] = float(s.slope * double(value) + s.intercept);
+    }
+}
+
+bool close(double a, double b, double tolerance) { return std::abs(a - b) <= tolerance; }
+
+// Checks that every slice has the first one's size, spacing and orientation, and one series.
+void check_alike(const std::string &folder, const std::vector<Slice> &slices) {
+    std::map<std::string, int> series;
+    for (const Slice &s : slices) ++series[s.series];
+    if (series.size() > 1) {
+        std::string list;
+        for (const auto &[uid, count] : series)
+            list += (list.empty() ? "" : ", ") + std::to_string(count) + " of series " + uid;
+        throw FileError(folder, "mixed series: " + list + " (one folder must hold one series)");
+    }
+    const Slice &first = slices.front();
+    for (const Slice &s : slices) {
+        if (s.rows != first.rows || s.columns != first.columns)
+            throw FileError(s.path, "is " + std::to_string(s.columns) + " x " + std::to_string(s.rows) + ", " +
+                                        first.path + " is " + std::to_string(first.columns) + " x " +
+                                        std::to_string(first.rows));
+        for (int a = 0; a < 2; ++a)
+            if (!close(s.pixel_spacing[a], first.pixel_spacing[a], 1e-4))
+                throw FileError(s.path, "Pixel Spacing differs from " + first.path + "'s");
+        for (int a = 0; a < 6; ++a)
+            if (!close(s.orientation[a], first.orientation[a], 1e-4))
+                throw FileError(s.path, "Image Orientation (Patient) differs from " + first.path + "'s");
+    }
+}
+
+}  // namespace
+
+bool is_directory(const std::string &path) {
+    std::error_code error;
+    return fs::is_directory(fs::path(path), error);
+}
+
+Volume read_dicom_series(const std::string &folder) {
+    std::vector<std::string> paths;
+    std::error_code error;
+    for (fs::directory_iterator it(fs::path(folder), error), end; !error && it != end; it.increment(error))
+        if (it->is_regular_file(error)) paths.push_back(it->path().string());
+    if (error) throw FileError(folder, "cannot list the folder (" + error.message() + ")");
+    std::sort(paths.begin(), paths.end());  // for messages that do not depend on the file system's order
+    if (paths.size() < 2)
+        throw FileError(folder, "a DICOM CT series needs at least two slices, the folder holds " +
+                                    std::to_string(paths.size()) + " file(s)");
+
+    std::vector<Slice> slices;
+    for (const std::string &path : paths) slices.push_back(read_header(path));
+    check_alike(folder, slices);
+
+    const std::array<double, 6> &o = slices.front().orientation;
+    const std::array<double, 6> axial = {1, 0, 0, 0, 1, 0};
+    for (int a = 0; a < 6; ++a)
+        if (!close(o[a], axial[a], 1e-4))
+            throw FileError(slices.front().path,
+                            "Image Orientation (Patient) is not axial 1\\0\\0\\0\\1\\0; other "
+                            "orientations are not supported yet");
+    // The slice normal, row direction x column direction.
+    const std::array<double, 3> normal = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5],
+                                          o[0] * o[4] - o[1] * o[3]};
+    for (Slice &s : slices) s.depth = s.position[0] * normal[0] + s.position[1] * normal[1] + s.position[2] * normal[2];
+    std::sort(slices.begin(), slices.end(), [](const Slice &a, const Slice &b) { return a.depth < b.depth; });
+
+    // Positions must lie along the normal from the first slice's: anything else is a tilted or
+    // sheared stack, which a grid of voxels cannot hold.
+    const Slice &first = slices.front();
+    for (const Slice &s : slices) {
+        double off = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double d = s.position[a] - first.position[a] - (s.depth - first.depth) * normal[a];
+            off += d * d;
+        }
+        if (std::sqrt(off) > 0.01)
+            throw FileError(s.path, "its position (" + text(s.position) + ") is " + std::to_string(std::sqrt(off)) +
+                                        " mm off the slice normal through " + first.path +
+                                        "'s: a tilted or sheared series is not supported");
+    }
+    for (std::size_t k = 0; k + 1 < slices.size(); ++k)
+        if (slices[k + 1].depth - slices[k].depth <= 0.01)
+            throw FileError(slices[k + 1].path,
+                            "is at the same position as " + slices[k].path + " (" + text(slices[k + 1].position) + ")");
+    // Even steps between neighbours: a double step is a missing slice, anything else uneven.
+    double step = slices[1].depth - slices[0].depth;
+    for (std::size_t k = 1; k + 1 < slices.size(); ++k) step = std::min(step, slices[k + 1].depth - slices[k].depth);
+    for (std::size_t k = 0; k + 1 < slices.size(); ++k) {
+        const Slice &a = slices[k], &b = slices[k + 1];
+        const double gap = b.depth - a.depth;
+        const double tolerance = std::max(0.01, 1e-3 * step);
+        if (close(gap, step, tolerance)) continue;
+        const double steps = gap / step;
+        if (std::abs(steps - std::round(steps)) * step <= tolerance)
+            throw FileError(folder, std::to_string(int(std::round(steps)) - 1) + " slice(s) missing between " + a.path +
+                                        " and " + b.path + " (" + std::to_string(gap) + " mm apart, the " + "others " +
+                                        std::to_string(step) + " mm)");
+        throw FileError(folder, "uneven slice spacing: " + a.path + " and " + b.path + " are " + std::to_string(gap) +
+                                    " mm apart, the closest slices " + std::to_string(step) + " mm");
+    }
+
+    Volume v;
+    v.dims = {first.columns, first.rows, int(slices.size())};
+    v.spacing_mm = {first.pixel_spacing[1], first.pixel_spacing[0], step};
+    v.origin_mm = first.position;
+    v.kind = VoxelKind::f32;
+    v.f32.resize(v.voxel_count());
+    const std::size_t plane = std::size_t(first.columns) * std::size_t(first.rows);
+    for (std::size_t k = 0; k < slices.size(); ++k) read_pixels(slices[k], v.f32.data() + k * plane);
+    return v;
+}
+
+}  // namespace drr::io

@@ -1,0 +1,25 @@
+#pragma once
+// A CT series from a folder of DICOM files, read with DCMTK (host tools only: the firmware stays
+// DICOM-free). The slices become one volume in the series' patient frame, voxels in HU (rescale
+// slope and intercept applied), sorted by their position along the slice normal, not by file name.
+#include <string>
+
+#include "io/volume.hpp"
+
+namespace drr::io {
+
+// True when `path` names a directory: a CT argument that is one names a DICOM series.
+bool is_directory(const std::string &path);
+
+// Reads the regular files of `folder` (not its subfolders) as one CT series: float32 HU voxels,
+// i along a row, j down the columns, k along the slice normal; origin the first slice's Image
+// Position, spacing from Pixel Spacing and the distance between slice positions.
+// Throws FileError, naming the folder or file and the problem, for: a file that is not DICOM or
+// not a CT image (CT Image Storage, modality CT), more than one series, slices of other sizes,
+// pixel spacing or orientation, gantry tilt (a tag or positions off the slice normal), slices at
+// the same position, uneven spacing, missing slices, fewer than two slices, pixel data that is not
+// 16-bit grey, and (until orientations are honoured) an orientation other than axial
+// 1\0\0\0\1\0.
+Volume read_dicom_series(const std::string &folder);
+
+}  // namespace drr::io
