@@ -13,6 +13,8 @@
 #include <dcmtk/dcmdata/dcfilefo.h>
 #include <dcmtk/dcmdata/dcuid.h>
 
+#include "io/volume.hpp"
+
 namespace drr::test {
 
 struct DicomSlice {
@@ -37,6 +39,20 @@ inline std::string decimal_string(const double *values, int count) {
         out += (i ? "\\" : "") + std::string(text);
     }
     return out;
+}
+
+// Slice k of an int16 HU volume (axial, i along a row), stored as HU + 1024 with intercept -1024,
+// as scanners store them.
+inline DicomSlice ct_slice(const io::Volume &v, int k) {
+    DicomSlice s;
+    s.position = {v.origin_mm[0], v.origin_mm[1], v.origin_mm[2] + k * v.spacing_mm[2]};
+    s.pixel_spacing = {v.spacing_mm[1], v.spacing_mm[0]};
+    s.rows = v.dims[1];
+    s.columns = v.dims[0];
+    s.intercept = -1024.0;
+    const std::size_t plane = std::size_t(v.dims[0]) * std::size_t(v.dims[1]);
+    for (std::size_t n = 0; n < plane; ++n) s.stored.push_back(int16_t(v.i16[std::size_t(k) * plane + n] + 1024));
+    return s;
 }
 
 // Writes `s` to `path`; false when DCMTK cannot.

@@ -101,17 +101,9 @@ TEST_CASE("drr-render --ct SERIES_FOLDER: a DICOM series renders as the same CT 
                 ct.i16[(std::size_t(k) * 20 + j) * 24 + i] = int16_t(i > 15 && j < 8 ? 900 : 20 + (i * 7 + k) % 30);
     drr::io::write_metaimage(dir / "ct.mha", ct, true);
     fs::create_directories(dir / "series");
-    const std::size_t plane = 24 * 20;
-    for (int k = 0; k < 16; ++k) {
-        drr::test::DicomSlice s;
-        s.position = {ct.origin_mm[0], ct.origin_mm[1], ct.origin_mm[2] + 2.5 * k};
-        s.pixel_spacing = {1.5, 2.0};
-        s.rows = 20;
-        s.columns = 24;
-        s.intercept = -1024.0;
-        for (std::size_t n = 0; n < plane; ++n) s.stored.push_back(int16_t(ct.i16[k * plane + n] + 1024));
-        REQUIRE(drr::test::write_dicom_slice(dir / ("series/CT." + std::to_string(15 - k)), s));
-    }
+    for (int k = 0; k < 16; ++k)
+        REQUIRE(
+            drr::test::write_dicom_slice(dir / ("series/CT." + std::to_string(15 - k)), drr::test::ct_slice(ct, k)));
     for (const std::string &ct_path : {dir / "ct.mha", dir / "series"}) {
         const Result rendered =
             run(render_tool + " --ct " + ct_path + " --size 40x32 --pixel 1.5 --gantry 30 -o " + ct_path + ".tif");

@@ -16,6 +16,7 @@
 #include "temp_dir.hpp"
 
 using namespace drr::io;
+using drr::test::ct_slice;
 using drr::test::DicomSlice;
 using drr::test::TempDir;
 using drr::test::write_dicom_slice;
@@ -37,24 +38,11 @@ Volume reference_ct() {
     return v;
 }
 
-// Slice k of `v`, stored as HU + 1024 with intercept -1024 (as scanners store them).
-DicomSlice slice_of(const Volume &v, int k) {
-    DicomSlice s;
-    s.position = {v.origin_mm[0], v.origin_mm[1], v.origin_mm[2] + k * v.spacing_mm[2]};
-    s.pixel_spacing = {v.spacing_mm[1], v.spacing_mm[0]};
-    s.rows = v.dims[1];
-    s.columns = v.dims[0];
-    s.intercept = -1024.0;
-    const std::size_t plane = std::size_t(v.dims[0]) * std::size_t(v.dims[1]);
-    for (std::size_t n = 0; n < plane; ++n) s.stored.push_back(int16_t(v.i16[k * plane + n] + 1024));
-    return s;
-}
-
 // Writes the slices of `v` into `dir`, file names in an order unlike the positions'.
 void write_series(const TempDir &dir, const Volume &v) {
     for (int k = 0; k < v.dims[2]; ++k) {
         const int name = (k * 5 + 2) % v.dims[2];
-        REQUIRE(write_dicom_slice(dir.file("IM" + std::to_string(name)), slice_of(v, k)));
+        REQUIRE(write_dicom_slice(dir.file("IM" + std::to_string(name)), ct_slice(v, k)));
     }
 }
 
@@ -96,7 +84,7 @@ TEST_CASE("DICOM: rescale slope and intercept of each slice give HU") {
     const Volume ct = reference_ct();
     TempDir series("dicom_rescale");
     for (int k = 0; k < ct.dims[2]; ++k) {
-        DicomSlice s = slice_of(ct, k);
+        DicomSlice s = ct_slice(ct, k);
         // Slice k stores (HU - intercept) / slope, with its own slope and intercept.
         s.slope = k % 2 ? 0.5 : 2.0;
         s.intercept = -1000.0 - k;
@@ -125,7 +113,7 @@ TEST_CASE("DICOM: bad series are refused, naming the problem") {
     const auto bent = [&](const std::string &name, auto change) {
         TempDir dir("dicom_bad_" + name);
         for (int k = 0; k < ct.dims[2]; ++k) {
-            DicomSlice s = slice_of(ct, k);
+            DicomSlice s = ct_slice(ct, k);
             change(k, s);
             REQUIRE(write_dicom_slice(dir.file("IM" + std::to_string(k)), s));
         }
@@ -160,7 +148,7 @@ TEST_CASE("DICOM: bad series are refused, naming the problem") {
     std::ofstream(stray.file("notes.txt")) << "not DICOM\n";
     contains(refusal(stray.dir.string()), "notes.txt: not a DICOM file");
     TempDir one("dicom_bad_one");
-    REQUIRE(write_dicom_slice(one.file("IM0"), slice_of(ct, 0)));
+    REQUIRE(write_dicom_slice(one.file("IM0"), ct_slice(ct, 0)));
     contains(refusal(one.dir.string()), "at least two slices");
     contains(refusal(one.file("absent")), "cannot list the folder");
 }
