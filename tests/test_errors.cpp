@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <iterator>
@@ -198,6 +199,43 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
            "mu water beyond the limit");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.air_threshold_hu = inf_value; }, "inf threshold");
     refuse(DRR_ERR_NOT_FINITE, [](drr_volume &v, double *) { v.air_threshold_hu = nan_value; }, "NaN threshold");
+    // A direction: the identity all zero, else orthonormal columns (a mirror allowed).
+    const auto set_direction = [](drr_volume &v, std::array<double, 9> d) {
+        std::copy(d.begin(), d.end(), v.direction);
+    };
+    refuse(
+        DRR_ERR_NOT_FINITE,
+        [&](drr_volume &v, double *) {
+            set_direction(v, {1, 0, 0, 0, 1, 0, 0, 0, nan_value});
+        },
+        "NaN direction");
+    refuse(
+        DRR_ERR_GEOMETRY,
+        [&](drr_volume &v, double *) {
+            set_direction(v, {1 + 3 * DRR_DIRECTION_TOLERANCE, 0, 0, 0, 1, 0, 0, 0, 1});
+        },
+        "direction column not unit");
+    refuse(
+        DRR_ERR_GEOMETRY,
+        [&](drr_volume &v, double *) {
+            set_direction(v, {1, 1e-3, 0, 0, 1, 0, 0, 0, 1});
+        },
+        "direction columns not orthogonal");
+    refuse(
+        DRR_ERR_GEOMETRY,
+        [&](drr_volume &v, double *) {
+            set_direction(v, {0, 0, 0, 0, 1, 0, 0, 0, 1});
+        },
+        "direction with a zero column");
+    refuse(
+        DRR_ERR_ARGUMENT,
+        [&](drr_volume &v, double *) {
+            // Within the limits along the voxel axes, but its i axis turned onto y reaches beyond.
+            v.spacing_mm[0] = 1e4;
+            v.origin_mm[1] = 0.99 * DRR_MAX_COORDINATE_MM;
+            set_direction(v, {0, 1, 0, 1, 0, 0, 0, 0, 1});
+        },
+        "turned volume reaching beyond the limit");
 
     std::vector<float> mu(Scene::n * Scene::n * Scene::n, 0.01f);
     mu[100] = std::numeric_limits<float>::quiet_NaN();

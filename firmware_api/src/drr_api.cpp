@@ -54,7 +54,8 @@ static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS
                   DRR_MAX_COORDINATE_MM == drr::max_coordinate_mm && DRR_MIN_SPACING_MM == drr::min_spacing_mm &&
                   DRR_MAX_MU_PER_MM == drr::max_mu_per_mm && DRR_MAX_MU_WATER_PER_MM == drr::max_mu_water_per_mm &&
                   DRR_MAX_ROTATION_DEG == drr::max_rotation_deg && DRR_MAX_LINE_INTEGRAL == drr::max_line_integral &&
-                  DRR_MAX_TRILINEAR_SAMPLES == drr::max_trilinear_samples,
+                  DRR_MAX_TRILINEAR_SAMPLES == drr::max_trilinear_samples &&
+                  DRR_DIRECTION_TOLERANCE == drr::direction_tolerance,
               "limits must agree");
 
 static_assert(DRR_DEFAULT_MU_WATER_PER_MM == drr::default_mu_water_per_mm &&
@@ -88,6 +89,7 @@ drr::VolumeDesc to_core(const drr_volume &v) {
     out.voxels = v.voxels;
     out.mu_water_per_mm = v.mu_water_per_mm;
     out.air_threshold_hu = v.air_threshold_hu;
+    for (int e = 0; e < 9; ++e) out.direction[e] = v.direction[e];
     return out;
 }
 

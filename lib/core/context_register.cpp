@@ -43,12 +43,14 @@ Status check_register_params(const RegisterParams &p) {
 }
 
 double Context::tissue_radius_mm() const {
+    // In the grid frame, where the tissue is a box: turning it keeps the distances.
     double low[3], high[3];
     box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
+    const Vec3 isocenter_grid = point_in_grid(grid_, isocenter());
     double mean_square = 0.0;
     for (int a = 0; a < 3; ++a) {
         // E[x^2] of x uniform on [l, h], about the isocentre.
-        const double l = low[a] - isocenter_ct_mm_[a], h = high[a] - isocenter_ct_mm_[a];
+        const double l = low[a] - isocenter_grid[a], h = high[a] - isocenter_grid[a];
         mean_square += (l * l + l * h + h * h) / 3.0;
     }
     return std::sqrt(mean_square);

@@ -57,7 +57,7 @@ Status Context::plan_slab(int view, const SearchSpace &search, const SlabSamplin
     if (status != Status::ok) return status;
     if (type != SlabValueType::f32 && type != SlabValueType::f16 && type != SlabValueType::u16) return Status::argument;
     double low[3], high[3];
-    box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
+    box_in_ct(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
     SlabHeader h;
     status = plan_slab_geometry(views()[view], isocenter(), search, sampling, vec(low), vec(high), &h.geometry);
     if (status != Status::ok) return status;
@@ -84,7 +84,7 @@ Status Context::render_slab_slice(const SlabHeader &header, int iu, int iv, floa
     if (iu < 0 || iu >= g.u.count || iv < 0 || iv >= g.v.count) return Status::argument;
     if (std::uint64_t(slice_len) < std::uint64_t(g.s.count) * std::uint64_t(g.t.count)) return Status::memory;
     double low[3], high[3];
-    box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
+    box_in_ct(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
     RenderJob job;
     job.grid = &grid_;
     job.clip = tissue_;
@@ -209,7 +209,7 @@ Status Context::plan_lightfield(int view, const RayFan &fan, Slab *slab, Lightfi
     // A slab sample is a whole-line integral: it is this pose's DRR only while the tissue lies
     // between source and detector (as planning required for the search space).
     double low[3], high[3];
-    box_in_mm(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
+    box_in_ct(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
     if (!box_between_source_and_detector(fan, vec(low), vec(high))) return Status::range;
     return plan_lightfield_image(*slab, fan, image);
 }

@@ -20,6 +20,8 @@ std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, doub
     }
     for (int a = 0; a < 3; ++a) add_double(grid.spacing_mm[a]);
     for (int a = 0; a < 3; ++a) add_double(grid.origin_mm[a]);
+    if (!grid.axis_aligned)
+        for (double d : grid.direction) add_double(d);
     const std::int32_t type = static_cast<std::int32_t>(grid.voxel_type);
     sum.add(&type, sizeof type);
     add_double(mu_water_per_mm);

@@ -109,4 +109,28 @@ RayFan ray_fan_in_ct(const ViewDesc &view, const Pose &pose, const Vec3 &isocent
     return fan;
 }
 
+Mat3 direction_of(const VoxelGrid &grid) {
+    Mat3 d;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) d(r, c) = grid.direction[3 * r + c];
+    return d;
+}
+
+Vec3 point_in_grid(const VoxelGrid &grid, const Vec3 &x_ct) {
+    if (grid.axis_aligned) return x_ct;
+    const Vec3 origin = vec(grid.origin_mm);
+    return direction_of(grid).transpose() * (x_ct - origin) + origin;
+}
+
+RayFan fan_in_grid(const RayFan &fan, const VoxelGrid &grid) {
+    if (grid.axis_aligned) return fan;
+    const Mat3 to_grid = direction_of(grid).transpose();
+    RayFan out = fan;
+    out.source = point_in_grid(grid, fan.source);
+    out.first_pixel = point_in_grid(grid, fan.first_pixel);
+    out.col_step = to_grid * fan.col_step;
+    out.row_step = to_grid * fan.row_step;
+    return out;
+}
+
 }  // namespace drr

@@ -4,6 +4,7 @@
 
 #include "status.hpp"
 #include "types.hpp"
+#include "volume.hpp"
 
 namespace drr {
 
@@ -47,5 +48,15 @@ struct RayFan {
 // Moves the view into the CT frame of a CT placed at `pose` about `isocenter_ct`:
 // x_ct = R^T * (x_room - t) + isocenter_ct.
 RayFan ray_fan_in_ct(const ViewDesc &view, const Pose &pose, const Vec3 &isocenter_ct);
+
+// The voxel axes in the CT frame (the columns: VoxelGrid::direction).
+Mat3 direction_of(const VoxelGrid &grid);
+
+// A CT-frame point in the grid frame: origin + D^T * (x_ct - origin).
+Vec3 point_in_grid(const VoxelGrid &grid, const Vec3 &x_ct);
+
+// A CT-frame fan in the grid frame, where the kernels walk; returned as it is for an axis-aligned
+// grid, so that such a CT's images do not change by a rounding.
+RayFan fan_in_grid(const RayFan &fan, const VoxelGrid &grid);
 
 }  // namespace drr

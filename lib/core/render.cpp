@@ -15,12 +15,13 @@ namespace {
 // What every tile of one image shares, set up once per image.
 struct ImagePlan {
     const RenderJob *job;
+    RayFan fan;                    // the job's rays, in the grid frame for the ray casters
     TrilinearFan trilinear;        // for Method::trilinear
     SiddonPacketRead siddon_read;  // for Method::siddon: none, one ray at a time
 };
 
 void render_tile(const ImagePlan &plan, int tile, int tiles_across, float *image) {
-    const RayFan &fan = plan.job->fan;
+    const RayFan &fan = plan.fan;
     const int a0 = (tile % tiles_across) * tile_side;
     const int b0 = (tile / tiles_across) * tile_side;
     const int a1 = std::min(a0 + tile_side, fan.cols);
@@ -45,10 +46,12 @@ void render_image(const RenderJob &job, int threads, float *image) {
     const int tiles_across = (job.fan.cols + tile_side - 1) / tile_side;
     const int tiles_down = (job.fan.rows + tile_side - 1) / tile_side;
     const int tiles = tiles_across * tiles_down;
-    ImagePlan plan{&job, TrilinearFan{}, SiddonPacketRead::none};
+    // A light field reads its slab, planned from the CT-frame fan; ray casters walk the grid.
+    ImagePlan plan{&job, job.method == Method::lightfield ? job.fan : fan_in_grid(job.fan, *job.grid), TrilinearFan{},
+                   SiddonPacketRead::none};
     if constexpr (with_trilinear) {
         if (job.method == Method::trilinear) {
-            const double source[3] = {job.fan.source.x(), job.fan.source.y(), job.fan.source.z()};
+            const double source[3] = {plan.fan.source.x(), plan.fan.source.y(), plan.fan.source.z()};
             plan.trilinear = prepare_trilinear_fan(*job.grid, job.clip, job.trilinear_step_mm, source);
         }
     }

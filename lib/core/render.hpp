@@ -13,7 +13,7 @@ struct RenderJob {
     double trilinear_step_mm = 1.0;
     const Slab *slab = nullptr;  // Method::lightfield: the slab and this image in it, planned
     LightfieldImage lightfield;  // by plan_lightfield_image() (which checks coverage)
-    RayFan fan;
+    RayFan fan;                  // in the CT frame
 };
 
 // Square tiles of the image, dealt round-robin to the threads (OpenMP static schedule, chunk 1):

@@ -11,6 +11,8 @@ inline constexpr int max_views = 64;
 inline constexpr int max_detector_pixels = 16384;
 inline constexpr std::size_t context_alignment = 64;
 inline constexpr double max_coordinate_mm = 1.0e6;
+// Columns of a volume's direction are unit and orthogonal within this (DRR_DIRECTION_TOLERANCE).
+inline constexpr double direction_tolerance = 1.0e-6;
 inline constexpr double max_mu_per_mm = 100.0;      // drr.h: DRR_MAX_MU_PER_MM
 inline constexpr double max_mu_water_per_mm = 1.0;  // drr.h: DRR_MAX_MU_WATER_PER_MM
 inline constexpr double max_rotation_deg = 360.0;   // drr.h: DRR_MAX_ROTATION_DEG
@@ -53,6 +55,7 @@ struct VolumeDesc {
     const void *voxels = nullptr;
     double mu_water_per_mm = 0.0;   // 0: default_mu_water_per_mm
     double air_threshold_hu = 0.0;  // 0: default_air_threshold_hu
+    double direction[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // all zero: the identity
 };
 
 struct ViewDesc {

@@ -68,6 +68,42 @@ Status scan_mu(const VoxelGrid &grid, double keep_above_mu, IndexBox *out) {
     return Status::ok;
 }
 
+// The direction of `desc` as the grid holds it: all zero is the identity; else finite and
+// orthonormal within direction_tolerance (a mirrored axis allowed).
+Status read_direction(const VolumeDesc &desc, VoxelGrid *grid) {
+    const double *d = desc.direction;
+    if (std::all_of(d, d + 9, [](double x) { return x == 0.0; })) return Status::ok;  // the grid's identity
+    if (!std::all_of(d, d + 9, [](double x) { return std::isfinite(x); })) return Status::not_finite;
+    for (int p = 0; p < 3; ++p)
+        for (int q = p; q < 3; ++q) {
+            const double dot = d[p] * d[q] + d[3 + p] * d[3 + q] + d[6 + p] * d[6 + q];
+            if (std::abs(dot - (p == q ? 1.0 : 0.0)) > direction_tolerance) return Status::geometry;
+        }
+    std::copy(d, d + 9, grid->direction);
+    const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    grid->axis_aligned = std::equal(d, d + 9, identity);
+    return Status::ok;
+}
+
+// The CT-frame point at grid-frame offset `g` (mm) from the origin voxel.
+void ct_point(const VoxelGrid &grid, const double g[3], double out[3]) {
+    for (int r = 0; r < 3; ++r)
+        out[r] = grid.origin_mm[r] + grid.direction[3 * r] * g[0] + grid.direction[3 * r + 1] * g[1] +
+                 grid.direction[3 * r + 2] * g[2];
+}
+
+// Calls visit(x) for the CT-frame point x of each of the 8 corners of the voxel faces of `box`.
+template <typename Visit>
+void for_each_corner(const VoxelGrid &grid, const IndexBox &box, Visit visit) {
+    for (int corner = 0; corner < 8; ++corner) {
+        double g[3], x[3];
+        for (int a = 0; a < 3; ++a)
+            g[a] = ((corner >> a) & 1 ? double(box.hi[a]) + 0.5 : double(box.lo[a]) - 0.5) * grid.spacing_mm[a];
+        ct_point(grid, g, x);
+        visit(x);
+    }
+}
+
 }  // namespace
 
 double VoxelGrid::min_spacing() const { return std::min(spacing_mm[0], std::min(spacing_mm[1], spacing_mm[2])); }
@@ -102,6 +138,13 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out) {
         grid.origin_mm[a] = desc.origin_mm[a];
         grid.per_mm[a] = 1.0 / desc.spacing_mm[a];
     }
+    const Status direction = read_direction(desc, &grid);
+    if (direction != Status::ok) return direction;
+    bool corners_in_range = true;
+    for_each_corner(grid, grid.whole(), [&corners_in_range](const double x[3]) {
+        for (int a = 0; a < 3; ++a) corners_in_range = corners_in_range && std::abs(x[a]) <= max_coordinate_mm;
+    });
+    if (!corners_in_range) return Status::argument;
     grid.voxel_type = desc.voxel_type;
     grid.voxels = desc.voxels;
     const double mu_water = desc.mu_water_per_mm > 0.0 ? desc.mu_water_per_mm : default_mu_water_per_mm;
@@ -124,6 +167,20 @@ void box_in_mm(const VoxelGrid &grid, const IndexBox &box, double low[3], double
         low[a] = grid.origin_mm[a] + (double(box.lo[a]) - 0.5) * grid.spacing_mm[a];
         high[a] = grid.origin_mm[a] + (double(box.hi[a]) + 0.5) * grid.spacing_mm[a];
     }
+}
+
+void box_in_ct(const VoxelGrid &grid, const IndexBox &box, double low[3], double high[3]) {
+    if (grid.axis_aligned) return box_in_mm(grid, box, low, high);
+    for (int a = 0; a < 3; ++a) {
+        low[a] = HUGE_VAL;
+        high[a] = -HUGE_VAL;
+    }
+    for_each_corner(grid, box, [low, high](const double x[3]) {
+        for (int a = 0; a < 3; ++a) {
+            low[a] = std::min(low[a], x[a]);
+            high[a] = std::max(high[a], x[a]);
+        }
+    });
 }
 
 }  // namespace drr

@@ -18,10 +18,16 @@ struct IndexBox {
 
 // A validated, borrowed voxel grid. Kernels integrate "kernel values" (HU + 1000 clamped at 0
 // for int16 HU, mu as is for float) and multiply the sum by `mu_per_value` once per ray.
+// Kernels work in the grid frame: the CT frame turned about the origin voxel so that the voxel
+// axes are its axes, where voxel (i, j, k) is centred at origin + (i*sx, j*sy, k*sz). Rays are
+// moved there once per image (geometry.hpp: fan_in_grid).
 struct VoxelGrid {
     int dims[3] = {0, 0, 0};
     double spacing_mm[3] = {0, 0, 0};
-    double origin_mm[3] = {0, 0, 0};  // centre of voxel (0, 0, 0)
+    double origin_mm[3] = {0, 0, 0};  // centre of voxel (0, 0, 0), the same point in both frames
+    // The voxel axes in the CT frame: row-major, columns e_i, e_j, e_k (drr_volume.direction).
+    double direction[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    bool axis_aligned = true;         // direction is exactly the identity: the grid frame is the CT frame
     double per_mm[3] = {0, 0, 0};     // 1 / spacing
     VoxelType voxel_type = VoxelType::i16_hu;
     const void *voxels = nullptr;
@@ -48,12 +54,16 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out);
 // Writes *out only on success; an all-air volume gives an empty box.
 Status scan_voxels(const VoxelGrid &grid, double air_threshold_hu, double mu_water_per_mm, IndexBox *out);
 
-// Fingerprint of a CT as its line integrals see it: dimensions, spacing, origin, voxel type,
-// every voxel's bytes, mu of water and the air threshold. One pass over the voxels. Light field
+// Fingerprint of a CT as its line integrals see it: dimensions, spacing, origin, direction (when
+// not the identity, so that an axis-aligned CT keeps the fingerprint it had before directions),
+// voxel type, every voxel's bytes, mu of water and the air threshold. One pass over the voxels. Light field
 // only (ct_fingerprint.cpp).
 std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, double air_threshold_hu);
 
-// The box in mm (voxel faces) of the voxels in `box`.
+// The box in mm (voxel faces) of the voxels in `box`, in the grid frame.
 void box_in_mm(const VoxelGrid &grid, const IndexBox &box, double low[3], double high[3]);
+
+// The smallest CT-frame box holding the voxels of `box` (their box turned by the direction).
+void box_in_ct(const VoxelGrid &grid, const IndexBox &box, double low[3], double high[3]);
 
 }  // namespace drr

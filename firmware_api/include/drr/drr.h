@@ -47,7 +47,7 @@ extern "C" {
 #endif
 
 #define DRR_VERSION_MAJOR 0
-#define DRR_VERSION_MINOR 4
+#define DRR_VERSION_MINOR 5
 #define DRR_VERSION_PATCH 0
 /* MAJOR * 10000 + MINOR * 100 + PATCH, as drr_version_number() returns it. */
 #define DRR_VERSION_NUMBER (DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH)
@@ -104,8 +104,9 @@ typedef int32_t drr_status;
 #define DRR_ERR_MISMATCH (-7)    /* valid, but made for another CT or geometry */
 #define DRR_ERR_UNSUPPORTED (-8) /* feature compiled out, or not in the configuration's features */
 #define DRR_ERR_NOT_FINITE (-9)  /* NaN or infinity in an input (a number or a voxel) */
-#define DRR_ERR_GEOMETRY (-10)   /* degenerate geometry: detector axes not unit or not orthogonal,
-                                    source on the detector plane */
+#define DRR_ERR_GEOMETRY                                                                           \
+    (-10)                        /* degenerate geometry: detector axes or a volume's direction not \
+                                    unit or not orthogonal, source on the detector plane */
 #define DRR_ERR_CAPACITY (-11)   /* more than the configuration planned for: view index, detector size */
 #define DRR_ERR_INTERNAL (-12)   /* a defect of the library; please report it */
 #define DRR_ERR_VERSION (-13)    /* a slab of a format version this library does not read */
@@ -158,7 +159,15 @@ typedef struct drr_config {
 } drr_config;
 
 /* A CT volume. The voxels are borrowed: they must stay valid and unchanged while the context
- * uses them (until the next drr_set_volume() or the end of the context). */
+ * uses them (until the next drr_set_volume() or the end of the context).
+ *
+ * The CT frame is the frame the pose moves into the room (drr_pose): its axes are the room's
+ * axes when the pose is the identity. Voxel (i, j, k) is centred at
+ *   origin_mm + i * spacing_mm[0] * e_i + j * spacing_mm[1] * e_j + k * spacing_mm[2] * e_k,
+ * where e_i, e_j, e_k are the columns of `direction`: the voxel axes in the CT frame. A CT read
+ * from DICOM or MetaImage has its axes in the patient frame (LPS); the caller composes them with
+ * the patient setup (head or feet first, supine or prone) into `direction`, `origin_mm` and the
+ * isocentre, so that the pose stays a correction in the room (README.md, "Frames"). */
 typedef struct drr_volume {
     int32_t dims[3];           /* in: voxels along i, j, k, each >= 1 */
     double spacing_mm[3];      /* in: voxel size along i, j, k, finite and > 0 */
@@ -172,7 +181,17 @@ typedef struct drr_volume {
                                   air: rays are clipped to the tight box of the others, found once.
                                   0 = -900 HU; -1000 (or less) leaves out only voxels of exactly
                                   zero mu, so images are exactly those of the whole volume. */
+    double direction[9];       /* in: row-major 3x3 whose columns are e_i, e_j, e_k (see above);
+                                  all zero = the identity (voxel axes along the CT axes); else
+                                  finite and orthonormal within DRR_DIRECTION_TOLERANCE (a mirror
+                                  axis is allowed), DRR_ERR_GEOMETRY otherwise. The 8 corners of
+                                  the volume must lie within DRR_MAX_COORDINATE_MM. */
 } drr_volume;
+
+/* Columns of drr_volume.direction must be unit and orthogonal to within this, as detector axes
+ * are (its transpose is used as its inverse). DICOM writes direction cosines with as few as 6
+ * significant digits: hosts orthonormalise them before. */
+#define DRR_DIRECTION_TOLERANCE 1.0e-6
 
 /* One imager, in the room frame. Pixel (a, b) is centred at
  * detector_center + (a - (cols-1)/2) * pixel_mm[0] * detector_u + (b - (rows-1)/2) * pixel_mm[1] * detector_v. */
