@@ -27,6 +27,7 @@ using drr::bench::PeerGeometry;
 struct Options {
     std::string ct;
     std::string units = "hu";
+    std::string patient_setup;
     double mu_water = 0.0;
     std::string size = "512x512";
     double detector_mm = 400.0;
@@ -70,8 +71,8 @@ int run(const Options &o) {
     if (methods.empty()) throw std::invalid_argument("--methods names neither siddon nor trilinear");
     const std::vector<double> angles = view_angles(o);
 
-    CtInput ct = load_ct(o.ct, units_from_name(o.units), o.mu_water, 0.0);
-    const std::array<double, 3> iso = ct.voxels.centre_mm();
+    CtInput ct = load_ct(o.ct, units_from_name(o.units), o.mu_water, 0.0, o.patient_setup);
+    const std::array<double, 3> iso = ct.in_ct_frame(ct.voxels.centre_mm());
     PeerGeometry g;
     g.sad_mm = o.sad;
     g.sid_mm = o.sid;
@@ -140,6 +141,11 @@ int run(const Options &o) {
 
     if (!o.plastimatch) return 0;
     if (o.ct.empty()) throw std::invalid_argument("--plastimatch needs --ct (Plastimatch reads the file)");
+    // Plastimatch ignores a MetaImage's direction matrix (PLASTIMATCH.md): like for like needs none.
+    if (ct.voxels.direction != drr::io::identity_matrix || ct.setup != PatientSetup::room)
+        throw std::invalid_argument(
+            "--plastimatch needs a CT whose voxel axes are the room's: Plastimatch ignores "
+            "direction matrices and patient setups");
     if (!drr::bench::plastimatch_available()) {
         std::printf("\nPlastimatch: not installed (apt-get install plastimatch), no comparison.\n");
         return 0;
@@ -187,6 +193,8 @@ int main(int argc, char **argv) {
                    "phantom (256^3 at 2 mm)")
         ->check(CLI::ExistingPath);
     app.add_option("--units", o.units, "what the CT's voxels hold: hu or mu")->capture_default_str();
+    app.add_option("--patient-setup", o.patient_setup,
+                   "HFS, FFS, HFP or FFP (default: a series' Patient Position, else the CT's axes are the room's)");
     app.add_option("--mu-water", o.mu_water, "mu of water per mm (0: 0.02; Plastimatch uses 0.022)")
         ->capture_default_str();
     app.add_option("--size", o.size, "detector COLSxROWS")->capture_default_str();

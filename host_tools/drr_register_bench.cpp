@@ -92,10 +92,9 @@ std::vector<std::array<double, 3>> target_points(const CtInput &ct) {
         for (int j = 0; j < 5; ++j)
             for (int i = 0; i < 5; ++i) {
                 const int index[3] = {i, j, k};
-                std::array<double, 3> p{};
-                for (int a = 0; a < 3; ++a)
-                    p[a] = v.origin_mm[a] + (0.2 + 0.15 * index[a]) * double(v.dims[a] - 1) * v.spacing_mm[a];
-                points.push_back(p);
+                std::array<double, 3> at{};
+                for (int a = 0; a < 3; ++a) at[a] = (0.2 + 0.15 * index[a]) * double(v.dims[a] - 1);
+                points.push_back(ct.voxel_point(at));
             }
     return points;
 }

@@ -36,6 +36,7 @@ struct Options {
     double step = 0.0;
     int threads = int(std::max(1u, std::thread::hardware_concurrency()));
     std::string units = "hu";
+    std::string patient_setup;
     double mu_water = 0.0;
     double air_threshold = 0.0;
     std::string output;
@@ -57,6 +58,7 @@ drr::tools::Scene scene_of(const Options &o, bool threads_given) {
     scene.units = units_from_name(o.units);
     scene.mu_water_per_mm = o.mu_water;
     scene.air_threshold_hu = o.air_threshold;
+    scene.patient_setup = o.patient_setup;
     if (!o.isocenter.empty()) {
         scene.has_isocenter = true;
         scene.isocenter_ct_mm = parse_triple(o.isocenter, "--isocenter");
@@ -133,8 +135,13 @@ int main(int argc, char **argv) {
                               "torso phantom (256^3 at 2 mm)")
                    ->check(CLI::ExistingPath);
     std::vector<CLI::Option *> scene_options{ct};
+    scene_options.push_back(app.add_option("--patient-setup", o.patient_setup,
+                                           "HFS, FFS, HFP or FFP: how the patient lies, mapping the CT's patient "
+                                           "frame to the room (default: a series' Patient Position, else the CT's "
+                                           "axes are the room's)"));
     scene_options.push_back(
-        app.add_option("--isocenter", o.isocenter, "x,y,z: CT point put at the isocentre (default: volume centre)"));
+        app.add_option("--isocenter", o.isocenter,
+                       "x,y,z: CT point (in the CT file's frame) put at the isocentre (default: volume centre)"));
     scene_options.push_back(app.add_option("--sad", o.sad, "source to isocentre distance, mm")->capture_default_str());
     scene_options.push_back(app.add_option("--sid", o.sid, "source to detector distance, mm")->capture_default_str());
     scene_options.push_back(

@@ -27,6 +27,7 @@ struct DicomSlice {
     int rows = 1, columns = 1;
     double slope = 1.0, intercept = 0.0;
     double tilt = 0.0;            // Gantry/Detector Tilt, written when not 0
+    std::string patient_position = "HFS";  // Patient Position, written when not empty
     std::vector<int16_t> stored;  // rows x columns stored values, row-major
 };
 
@@ -72,6 +73,7 @@ inline bool write_dicom_slice(const std::string &path, const DicomSlice &s) {
     ok &= d.putAndInsertString(DCM_RescaleSlope, decimal_string(&s.slope, 1).c_str()).good();
     ok &= d.putAndInsertString(DCM_RescaleIntercept, decimal_string(&s.intercept, 1).c_str()).good();
     if (s.tilt != 0.0) ok &= d.putAndInsertString(DCM_GantryDetectorTilt, decimal_string(&s.tilt, 1).c_str()).good();
+    if (!s.patient_position.empty()) ok &= d.putAndInsertString(DCM_PatientPosition, s.patient_position.c_str()).good();
     ok &= d.putAndInsertString(DCM_PhotometricInterpretation, "MONOCHROME2").good();
     ok &= d.putAndInsertUint16(DCM_Rows, Uint16(s.rows)).good();
     ok &= d.putAndInsertUint16(DCM_Columns, Uint16(s.columns)).good();

@@ -19,50 +19,13 @@
 #include <utility>
 #include <vector>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include "cli_support.hpp"
 #include "dicom_support.hpp"
 #include "io/metaimage.hpp"
 #include "io/tiff.hpp"
 
 namespace fs = std::filesystem;
-
-namespace {
-
-struct Result {
-    int exit_code;
-    std::string output;  // stdout and stderr
-};
-
-Result run(const std::string &command) {
-    Result result{-1, ""};
-    FILE *pipe = popen((command + " 2>&1").c_str(), "r");
-    REQUIRE(pipe != nullptr);
-    char buffer[4096];
-    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) result.output += buffer;
-    const int status = pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return result;
-}
-
-struct Workdir {
-    fs::path path = fs::temp_directory_path() / ("drr-cli-test-" + std::to_string(::getpid()));
-    Workdir() { fs::create_directories(path); }
-    ~Workdir() { fs::remove_all(path); }
-    std::string operator/(const std::string &name) const { return (path / name).string(); }
-};
-
-const std::string phantom_tool = DRR_PHANTOM_EXE;
-const std::string render_tool = DRR_RENDER_EXE;
-const std::string bench_tool = DRR_BENCH_EXE;
-const std::string slab_tool = DRR_SLAB_EXE;
-const std::string sweep_tool = DRR_SWEEP_EXE;
-const std::string register_tool = DRR_REGISTER_EXE;
-const std::string register_bench_tool = DRR_REGISTER_BENCH_EXE;
-const std::string source_dir = DRR_SOURCE_DIR;
-
-}  // namespace
+using namespace drr::test;
 
 TEST_CASE("drr-phantom and drr-render: a water box gives mu_water times its thickness") {
     Workdir dir;
@@ -104,9 +67,11 @@ TEST_CASE("drr-render --ct SERIES_FOLDER: a DICOM series renders as the same CT 
     for (int k = 0; k < 16; ++k)
         REQUIRE(
             drr::test::write_dicom_slice(dir / ("series/CT." + std::to_string(15 - k)), drr::test::ct_slice(ct, k)));
+    // The series says HFS (dicom_support.hpp); the MetaImage file says nothing, so it is told.
     for (const std::string &ct_path : {dir / "ct.mha", dir / "series"}) {
-        const Result rendered =
-            run(render_tool + " --ct " + ct_path + " --size 40x32 --pixel 1.5 --gantry 30 -o " + ct_path + ".tif");
+        const std::string setup = ct_path == dir / "ct.mha" ? " --patient-setup HFS" : "";
+        const Result rendered = run(render_tool + " --ct " + ct_path + setup +
+                                    " --size 40x32 --pixel 1.5 --gantry 30 -o " + ct_path + ".tif");
         REQUIRE_MESSAGE(rendered.exit_code == 0, rendered.output);
     }
     const drr::io::Image from_mha = drr::io::read_tiff_image(dir / "ct.mha.tif");

@@ -3,6 +3,7 @@
 // every kind of bad series refused with a message that names the problem.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -107,6 +108,37 @@ TEST_CASE("DICOM: rescale slope and intercept of each slice give HU") {
     CHECK(differ == 0);
 }
 
+TEST_CASE("DICOM: any orientation is read as the direction of the voxel axes, slices sorted along the normal") {
+    // Rows along (0.8, 0.6, 0), columns along (0, 0, -1) (an oblique coronal), normal row x column.
+    const std::array<double, 3> row{0.8, 0.6, 0}, col{0, 0, -1}, normal{-0.6, 0.8, 0};
+    const Volume ct = reference_ct();
+    TempDir dir("dicom_oblique");
+    for (int k = 0; k < ct.dims[2]; ++k) {
+        DicomSlice s = ct_slice(ct, k);
+        s.orientation = {row[0], row[1], row[2], col[0], col[1], col[2]};
+        for (int a = 0; a < 3; ++a) s.position[std::size_t(a)] = ct.origin_mm[a] + k * 2.5 * normal[std::size_t(a)];
+        s.patient_position = "FFP";
+        REQUIRE(write_dicom_slice(dir.file("IM" + std::to_string((k * 5 + 2) % 6)), s));
+    }
+    const Volume read = read_dicom_series(dir.dir.string());
+    CHECK(read.dims == ct.dims);
+    CHECK(read.origin_mm == ct.origin_mm);
+    CHECK(read.spacing_mm[2] == doctest::Approx(2.5));
+    const Matrix3 expected{row[0], col[0], normal[0], row[1], col[1], normal[1], row[2], col[2], normal[2]};
+    for (std::size_t e = 0; e < 9; ++e) CHECK(read.direction[e] == doctest::Approx(expected[e]).epsilon(1e-12));
+    CHECK(read.patient_position == "FFP");
+    REQUIRE(read.f32.size() == ct.i16.size());
+    for (std::size_t n = 0; n < ct.i16.size(); ++n) REQUIRE(read.f32[n] == float(ct.i16[n]));
+    // Cosines rounded as a scanner writes them become exact: an axial series is axis-aligned.
+    TempDir rounded("dicom_rounded");
+    for (int k = 0; k < ct.dims[2]; ++k) {
+        DicomSlice s = ct_slice(ct, k);
+        s.orientation = {1, -2e-7, 0, 2e-7, 1, 0};
+        REQUIRE(write_dicom_slice(rounded.file("IM" + std::to_string(k)), s));
+    }
+    CHECK(read_dicom_series(rounded.dir.string()).direction == identity_matrix);
+}
+
 TEST_CASE("DICOM: bad series are refused, naming the problem") {
     const Volume ct = reference_ct();
     // Writes the reference series with slice `k`'s description changed by `change`, then reads it.
@@ -141,7 +173,12 @@ TEST_CASE("DICOM: bad series are refused, naming the problem") {
              "is 7 x 4");
     contains(bent("spacing", [](int k, DicomSlice &s) { s.pixel_spacing[0] += k == 1 ? 0.1 : 0.0; }),
              "Pixel Spacing differs");
-    contains(bent("oblique", [](int, DicomSlice &s) { s.orientation = {0.8, 0.6, 0, -0.6, 0.8, 0}; }), "not axial");
+    contains(bent("orientation", [](int k, DicomSlice &s) { s.orientation[1] += k == 2 ? 0.01 : 0.0; }),
+             "Image Orientation (Patient) differs");
+    contains(bent("skewed", [](int, DicomSlice &s) { s.orientation = {1, 0, 0, 0.1, 0.995, 0}; }),
+             "not unit and orthogonal");
+    contains(bent("position", [](int k, DicomSlice &s) { s.patient_position = k == 4 ? "FFS" : "HFS"; }),
+             "Patient Position 'FFS' differs");
 
     TempDir stray("dicom_bad_stray");
     write_series(stray, ct);

@@ -151,6 +151,7 @@ void check_same(const Volume &a, const Volume &b) {
     // Spacing and origin must come back bit for bit (== would also take -0 for 0).
     CHECK(std::memcmp(a.spacing_mm.data(), b.spacing_mm.data(), sizeof a.spacing_mm) == 0);
     CHECK(std::memcmp(a.origin_mm.data(), b.origin_mm.data(), sizeof a.origin_mm) == 0);
+    for (std::size_t e = 0; e < 9; ++e) CHECK(a.direction[e] == doctest::Approx(b.direction[e]).epsilon(1e-15));
     REQUIRE(a.kind == b.kind);
     if (a.kind == VoxelKind::i16) {
         REQUIRE(a.i16.size() == b.i16.size());
@@ -196,6 +197,18 @@ TEST_CASE("MetaImage: short and float, raw and compressed, .mha and .mhd round t
                     CHECK(header.find("ElementDataFile = LOCAL\n") != std::string::npos);
                 }
             }
+}
+
+TEST_CASE("MetaImage: a direction is written as TransformMatrix, one axis per three numbers, and read back") {
+    TempDir tmp("mha_direction");
+    Volume v = test_volume(VoxelKind::i16, {7, 5, 3});
+    const double c = std::cos(0.3), s = std::sin(0.3);
+    v.direction = {c, 0, s, 0, -1, 0, s, 0, -c};  // columns (c, 0, s), (0, -1, 0), (s, 0, -c): orthonormal
+    write_metaimage(tmp.file("d.mha"), v, false);
+    const std::string header = read_file(tmp.file("d.mha"));
+    CHECK(header.find("TransformMatrix = " + std::to_string(c).substr(0, 6)) != std::string::npos);
+    CHECK(header.find("AnatomicalOrientation") == std::string::npos);  // RAI labels only the identity
+    check_same(v, read_metaimage(tmp.file("d.mha")));
 }
 
 TEST_CASE("MetaImage: the header written is the one Plastimatch writes, key for key") {
@@ -338,11 +351,31 @@ TEST_CASE("MetaImage: header variants MetaIO accepts") {
     // ElementSize stands in for a missing ElementSpacing; ElementSpacing wins if both are given.
     CHECK(reads(edit(pm_header, "ElementSpacing", "ElementSize = 1.5 2 3")).spacing_mm == std::array<double, 3>{1.5, 2, 3});
     CHECK(reads(edit(pm_header, "ElementSize", "ElementSize = 9 9 9")).spacing_mm == std::array<double, 3>{2, 2, 2});
-    // Identity to rounding, and its synonyms.
-    reads(edit(pm_header, "TransformMatrix", "TransformMatrix = 1 0 0 0 0.99999999999999989 1e-9 0 0 1.0000001"));
+    // Identity to rounding, and its synonyms; none is the identity.
+    const drr::io::Matrix3 identity = drr::io::identity_matrix;
+    CHECK(reads(edit(pm_header, "TransformMatrix", "TransformMatrix = 1 0 0 0 0.99999999999999989 1e-9 0 0 1.0000001"))
+              .direction == identity);
     reads(edit(pm_header, "TransformMatrix", "Orientation = 1 0 0 0 1 0 0 0 1"));
     reads(edit(pm_header, "Rotation", "Rotation = 1 0 0 0 1 0 0 0 1"));
-    reads(edit(pm_header, "TransformMatrix", ""));
+    CHECK(reads(edit(pm_header, "TransformMatrix", "")).direction == identity);
+    // Any other orthonormal direction: three numbers per voxel axis (ITK's order), so the first
+    // three are the i axis: here i along y, j along x (a mirror, determinant -1).
+    CHECK(reads(edit(pm_header, "TransformMatrix", "TransformMatrix = 0 1 0 1 0 0 0 0 1")).direction ==
+          drr::io::Matrix3{0, 1, 0, 1, 0, 0, 0, 0, 1});
+    CHECK(reads(edit(pm_header, "TransformMatrix", "Rotation = 0 0 1 1 0 0 0 1 0")).direction ==
+          drr::io::Matrix3{0, 1, 0, 0, 0, 1, 1, 0, 0});
+    CHECK(reads(edit(pm_header, "TransformMatrix", "TransformMatrix = 1 0 0 0 1 0 0 0 -1")).direction ==
+          drr::io::Matrix3{1, 0, 0, 0, 1, 0, 0, 0, -1});
+    // Rounded cosines (printed with 4 digits) are made orthonormal.
+    const drr::io::Matrix3 d =
+        reads(edit(pm_header, "TransformMatrix", "Orientation = 0.8944 -0.4472 0 0.4472 0.8944 0 0 0 1")).direction;
+    CHECK(d[0] == doctest::Approx(0.8944).epsilon(1e-4));
+    CHECK(d[3] == doctest::Approx(-0.4472).epsilon(1e-4));
+    for (int p = 0; p < 3; ++p)
+        for (int q = 0; q < 3; ++q) {
+            const double dot = d[p] * d[q] + d[3 + p] * d[3 + q] + d[6 + p] * d[6 + q];
+            CHECK(std::abs(dot - (p == q ? 1.0 : 0.0)) < 1e-15);
+        }
     // Optional keys with harmless values, and keys we do not know.
     reads(edit(pm_header, "HeaderSize", "HeaderSize = 0"));
     reads(edit(pm_header, "ElementNumberOfChannels", "ElementNumberOfChannels = 1"));
@@ -400,12 +433,14 @@ TEST_CASE("MetaImage: unsupported or invalid header values are refused, naming t
         {"BinaryDataByteOrderMSB", "BinaryDataByteOrderMSB = True", "BinaryDataByteOrderMSB = True (big-endian"},
         {"ElementByteOrderMSB", "ElementByteOrderMSB = True", "ElementByteOrderMSB"},
         {"BinaryDataByteOrderMSB", "BinaryDataByteOrderMSB = Maybe", "is not True or False"},
-        {"TransformMatrix", "TransformMatrix = 0 1 0 1 0 0 0 0 1", "non-identity direction matrix not supported"},
-        {"TransformMatrix", "TransformMatrix = 1 0 0 0 1 0 0 0 -1", "non-identity direction matrix"},
-        {"TransformMatrix", "TransformMatrix = 1 0 0 0 1 0 0 0 1.00001", "non-identity direction matrix"},
+        {"TransformMatrix", "TransformMatrix = 1 0 0 0 1 0 0 0 1.001", "voxel axes are not unit and orthogonal"},
+        {"TransformMatrix", "TransformMatrix = 1 0 0 0.01 1 0 0 0 1", "not unit and orthogonal"},
+        {"TransformMatrix", "TransformMatrix = 0 0 0 0 1 0 0 0 1", "not unit and orthogonal"},
+        {"TransformMatrix", "TransformMatrix = 1 0 0 0 1 0 0 0 nan", "TransformMatrix value 'nan' is not finite"},
         {"TransformMatrix", "TransformMatrix = 1 0 0", "TransformMatrix has 3 values, expected 9"},
-        {"Orientation", "Orientation = 0.8944 -0.4472 0 0.4472 0.8944 0 0 0 1", "non-identity"},
-        {"Rotation", "Rotation = 1 0 0 0 0 1 0 1 0", "Rotation = 1 0 0 0 0 1 0 1 0: non-identity"},
+        {"TransformMatrix", "TransformMatrix = 1 0 0 0 1 0 0 0 1\nRotation = 0 1 0 1 0 0 0 0 1",
+         "TransformMatrix and Rotation disagree"},
+        {"Rotation", "Rotation = 1 0 0 0 0 1 0 1 2", "Rotation = 1 0 0 0 0 1 0 1 2: the voxel axes"},
         {"HeaderSize", "HeaderSize = -1", "HeaderSize = -1"},
         {"HeaderSize", "HeaderSize = 16", "HeaderSize = 16 not supported"},
         {"ElementSpacing", "ElementSpacing = 0 2 2", "ElementSpacing value 0 is not positive"},

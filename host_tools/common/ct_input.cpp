@@ -54,7 +54,66 @@ void short_to_float(io::Volume &v) {
     v.kind = io::VoxelKind::f32;
 }
 
+// The setup a CT is placed by: the one given, else the one its series states, else the room's.
+PatientSetup resolve_setup(const std::string &given, const io::Volume &v, const std::string &path, bool series) {
+    const std::string &scanned = v.patient_position;
+    if (!given.empty() && !scanned.empty() && given != scanned)
+        throw io::FileError(path, "the series was scanned " + scanned + ", the patient setup given is " + given +
+                                      " (a plan's setup is its CT's)");
+    const std::string &name = given.empty() ? scanned : given;
+    if (name.empty()) {
+        if (series)
+            throw io::FileError(path,
+                                "the series states no Patient Position (0018,5100): give the patient setup "
+                                "(HFS, FFS, HFP or FFP)");
+        return PatientSetup::room;
+    }
+    try {
+        return patient_setup_from_name(name);
+    } catch (const std::invalid_argument &e) {
+        throw io::FileError(path, e.what());
+    }
+}
+
 }  // namespace
+
+PatientSetup patient_setup_from_name(const std::string &name) {
+    if (name == "HFS") return PatientSetup::hfs;
+    if (name == "FFS") return PatientSetup::ffs;
+    if (name == "HFP") return PatientSetup::hfp;
+    if (name == "FFP") return PatientSetup::ffp;
+    throw std::invalid_argument("patient setup '" + name +
+                                "' is not supported (HFS, FFS, HFP or FFP: head or feet first, supine or prone)");
+}
+
+const char *patient_setup_name(PatientSetup setup) {
+    switch (setup) {
+        case PatientSetup::hfs: return "HFS";
+        case PatientSetup::ffs: return "FFS";
+        case PatientSetup::hfp: return "HFP";
+        case PatientSetup::ffp: return "FFP";
+        case PatientSetup::room: break;
+    }
+    return "room";
+}
+
+io::Matrix3 patient_to_room(PatientSetup setup) {
+    // Columns: the room directions of the patient's left (L), posterior (P) and superior (S).
+    // Head first puts S toward the gantry (+y), feet first away; supine puts P down (-z), prone
+    // up; L then follows, as the patient is not mirrored (every matrix has determinant +1).
+    switch (setup) {
+        case PatientSetup::hfs: return {1, 0, 0, 0, 0, 1, 0, -1, 0};    // L +x, P -z, S +y
+        case PatientSetup::ffs: return {-1, 0, 0, 0, 0, -1, 0, -1, 0};  // L -x, P -z, S -y
+        case PatientSetup::hfp: return {-1, 0, 0, 0, 0, 1, 0, 1, 0};    // L -x, P +z, S +y
+        case PatientSetup::ffp: return {1, 0, 0, 0, 0, -1, 0, 1, 0};    // L +x, P +z, S -y
+        case PatientSetup::room: break;
+    }
+    return io::identity_matrix;
+}
+
+std::array<double, 3> CtInput::in_ct_frame(const std::array<double, 3> &file_point) const {
+    return io::times(patient_to_room(setup), file_point);
+}
 
 Units units_from_name(const std::string &name) {
     if (name == "hu") return Units::hu;
@@ -62,14 +121,17 @@ Units units_from_name(const std::string &name) {
     throw std::invalid_argument("unknown units '" + name + "' (hu or mu)");
 }
 
-drr_volume describe(const io::Volume &v, double mu_water_per_mm, double air_threshold_hu) {
+drr_volume describe(const io::Volume &v, const io::Matrix3 &to_room, double mu_water_per_mm, double air_threshold_hu) {
     drr_volume volume;
     std::memset(&volume, 0, sizeof volume);
+    const std::array<double, 3> origin = io::times(to_room, v.origin_mm);
     for (int a = 0; a < 3; ++a) {
         volume.dims[a] = v.dims[a];
         volume.spacing_mm[a] = v.spacing_mm[a];
-        volume.origin_mm[a] = v.origin_mm[a];
+        volume.origin_mm[a] = origin[a];
     }
+    const io::Matrix3 direction = io::times(to_room, v.direction);
+    std::copy(direction.begin(), direction.end(), volume.direction);
     volume.voxel_type = v.kind == io::VoxelKind::i16 ? DRR_VOXEL_I16_HU : DRR_VOXEL_F32_MU;
     volume.voxels = v.data();
     volume.mu_water_per_mm = mu_water_per_mm;
@@ -77,8 +139,11 @@ drr_volume describe(const io::Volume &v, double mu_water_per_mm, double air_thre
     return volume;
 }
 
-CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, double air_threshold_hu) {
+CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, double air_threshold_hu,
+                const std::string &patient_setup) {
+    if (!patient_setup.empty()) patient_setup_from_name(patient_setup);  // a typo fails before a long read
     CtInput ct;
+    bool series = false;
     if (path.empty()) {
         ct.voxels = phantom::make_torso({256, 256, 256}, {2.0, 2.0, 2.0});
         ct.description = "default torso phantom 256x256x256 at 2 mm";
@@ -87,6 +152,7 @@ CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, do
         // A DICOM CT series: its voxels are HU by definition (rescaled by slope and intercept).
         if (units != Units::hu) throw io::FileError(path, "a DICOM CT series holds HU, not mu (leave --units hu)");
         ct.voxels = io::read_dicom_series(path);
+        series = true;
         ct.description = path + " (DICOM series, " + std::to_string(ct.voxels.dims[2]) + " slices)";
         check_finite(ct.voxels, path);
     } else {
@@ -98,7 +164,8 @@ CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, do
     if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32 && !float_hu_to_short(ct.voxels))
         hu_to_mu(ct.voxels, mu_water);
     if (units == Units::mu && ct.voxels.kind == io::VoxelKind::i16) short_to_float(ct.voxels);
-    ct.volume = describe(ct.voxels, mu_water_per_mm, air_threshold_hu);
+    ct.setup = resolve_setup(patient_setup, ct.voxels, path.empty() ? "default phantom" : path, series);
+    ct.volume = describe(ct.voxels, patient_to_room(ct.setup), mu_water_per_mm, air_threshold_hu);
     return ct;
 }
 

@@ -217,7 +217,7 @@ Scene scene_from_json(const json &j, const std::string &where) {
     Scene scene = default_scene();
     if (j.contains("ct")) {
         const json &ct = j["ct"];
-        only_keys(ct, {"file", "units", "mu_water_per_mm", "air_threshold_hu"}, where + ".ct");
+        only_keys(ct, {"file", "units", "mu_water_per_mm", "air_threshold_hu", "patient_setup"}, where + ".ct");
         if (ct.contains("file")) {
             if (!ct["file"].is_string()) fail(where + ".ct.file", "must be a string (empty: default phantom)");
             scene.ct_file = ct["file"].get<std::string>();
@@ -233,6 +233,15 @@ Scene scene_from_json(const json &j, const std::string &where) {
             scene.mu_water_per_mm = number(ct["mu_water_per_mm"], where + ".ct.mu_water_per_mm");
         if (ct.contains("air_threshold_hu"))
             scene.air_threshold_hu = number(ct["air_threshold_hu"], where + ".ct.air_threshold_hu");
+        if (ct.contains("patient_setup")) {
+            if (!ct["patient_setup"].is_string()) fail(where + ".ct.patient_setup", "must be a string");
+            scene.patient_setup = ct["patient_setup"].get<std::string>();
+            try {
+                if (!scene.patient_setup.empty()) patient_setup_from_name(scene.patient_setup);
+            } catch (const std::invalid_argument &e) {
+                fail(where + ".ct.patient_setup", e.what());
+            }
+        }
     }
     if (j.contains("isocenter_ct_mm")) {
         scene.has_isocenter = true;
@@ -338,6 +347,7 @@ std::string scene_json(const Scene &scene) {
              {"value_type", slab_value_type_name(scene.slab.value_type)},
              {"file", scene.slab.file},
              {"loaded", scene.slab.loaded}}}};
+    if (!scene.patient_setup.empty()) j["ct"]["patient_setup"] = scene.patient_setup;
     if (scene.has_isocenter) j["isocenter_ct_mm"] = scene.isocenter_ct_mm;
     return j.dump(2) + "\n";
 }
@@ -346,11 +356,11 @@ CtInput load_scene_ct(const Scene &scene) {
     std::string path = scene.ct_file;
     if (!path.empty() && std::filesystem::path(path).is_relative() && !scene.directory.empty())
         path = (std::filesystem::path(scene.directory) / path).string();
-    return load_ct(path, scene.units, scene.mu_water_per_mm, scene.air_threshold_hu);
+    return load_ct(path, scene.units, scene.mu_water_per_mm, scene.air_threshold_hu, scene.patient_setup);
 }
 
 std::array<double, 3> scene_isocenter(const Scene &scene, const CtInput &ct) {
-    return scene.has_isocenter ? scene.isocenter_ct_mm : ct.voxels.centre_mm();
+    return ct.in_ct_frame(scene.has_isocenter ? scene.isocenter_ct_mm : ct.voxels.centre_mm());
 }
 
 drr_config scene_config(const Scene &scene, uint64_t slab_bytes) {

@@ -27,8 +27,9 @@ struct Scene {
     Units units = Units::hu;
     double mu_water_per_mm = 0.0;   // 0: library default
     double air_threshold_hu = 0.0;  // 0: library default
+    std::string patient_setup;      // HFS, FFS, HFP, FFP; "": a series' own, else the room frame (load_ct)
     bool has_isocenter = false;     // else the volume centre
-    std::array<double, 3> isocenter_ct_mm{0, 0, 0};
+    std::array<double, 3> isocenter_ct_mm{0, 0, 0};  // in the CT file's frame (a plan's isocentre)
     std::vector<drr_view> views;
     drr_search_space search{};
     uint32_t features = 0;  // DRR_FEATURE_* of the methods it uses
@@ -55,7 +56,8 @@ std::string scene_json(const Scene &scene);
 // The CT of the scene (its file, or the default phantom).
 CtInput load_scene_ct(const Scene &scene);
 
-// The isocentre the scene puts the CT at: its own, or the centre of `ct`.
+// The isocentre the scene puts the CT at: its own, or the centre of `ct`; in the firmware's CT
+// frame (turned by the patient setup), as drr_set_volume() takes it.
 std::array<double, 3> scene_isocenter(const Scene &scene, const CtInput &ct);
 
 // The firmware configuration of the scene for a controller: its views, largest detector,

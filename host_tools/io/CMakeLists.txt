@@ -2,6 +2,7 @@
 # Includes read "io/metaimage.hpp", so the include directory is host_tools/.
 add_library(drr_io STATIC
   dicom_series.cpp
+  volume.cpp
   metaimage_header.cpp
   metaimage_read.cpp
   metaimage_write.cpp

@@ -33,6 +33,7 @@ struct Slice {
     std::array<double, 3> position{};       // Image Position (Patient), mm: centre of the first voxel
     std::array<double, 6> orientation{};    // Image Orientation (Patient): row direction, column direction
     std::array<double, 2> pixel_spacing{};  // Pixel Spacing: between rows (mm), between columns (mm)
+    std::string patient_position;           // Patient Position (HFS, FFS, ...), "" when absent
     int rows = 0, columns = 0;
     double slope = 1.0, intercept = 0.0;
     double depth = 0.0;  // position along the slice normal
@@ -112,6 +113,7 @@ Slice read_header(const std::string &path) {
     s.position = numbers_of<3>(data, DCM_ImagePositionPatient, "Image Position (Patient)", path);
     s.orientation = numbers_of<6>(data, DCM_ImageOrientationPatient, "Image Orientation (Patient)", path);
     s.pixel_spacing = numbers_of<2>(data, DCM_PixelSpacing, "Pixel Spacing", path);
+    s.patient_position = string_of(data, DCM_PatientPosition);
     if (!(s.pixel_spacing[0] > 0.0 && s.pixel_spacing[1] > 0.0))
         throw FileError(path, "Pixel Spacing must be positive");
     s.rows = integer_of(data, DCM_Rows, "Rows", path);
@@ -163,7 +165,8 @@ void read_pixels(const Slice &s, float *out) {
 
 bool close(double a, double b, double tolerance) { return std::abs(a - b) <= tolerance; }
 
-// Checks that every slice has the first one's size, spacing and orientation, and one series.
+// Checks that every slice has the first one's size, spacing, orientation and patient position,
+// and that they are one series.
 void check_alike(const std::string &folder, const std::vector<Slice> &slices) {
     std::map<std::string, int> series;
     for (const Slice &s : slices) ++series[s.series];
@@ -185,6 +188,9 @@ void check_alike(const std::string &folder, const std::vector<Slice> &slices) {
         for (int a = 0; a < 6; ++a)
             if (!close(s.orientation[a], first.orientation[a], 1e-4))
                 throw FileError(s.path, "Image Orientation (Patient) differs from " + first.path + "'s");
+        if (s.patient_position != first.patient_position)
+            throw FileError(s.path, "Patient Position '" + s.patient_position + "' differs from " + first.path +
+                                        "'s '" + first.patient_position + "'");
     }
 }
 
@@ -210,16 +216,18 @@ Volume read_dicom_series(const std::string &folder) {
     for (const std::string &path : paths) slices.push_back(read_header(path));
     check_alike(folder, slices);
 
+    // The voxel axes: i along a row, j down a column, k along the slice normal (row x column), so
+    // that slices sorted by their position along the normal are the volume's k.
     const std::array<double, 6> &o = slices.front().orientation;
-    const std::array<double, 6> axial = {1, 0, 0, 0, 1, 0};
-    for (int a = 0; a < 6; ++a)
-        if (!close(o[a], axial[a], 1e-4))
-            throw FileError(slices.front().path,
-                            "Image Orientation (Patient) is not axial 1\\0\\0\\0\\1\\0; other "
-                            "orientations are not supported yet");
-    // The slice normal, row direction x column direction.
-    const std::array<double, 3> normal = {o[1] * o[5] - o[2] * o[4], o[2] * o[3] - o[0] * o[5],
-                                          o[0] * o[4] - o[1] * o[3]};
+    const Matrix3 cosines = {o[0], o[3], o[1] * o[5] - o[2] * o[4],  //
+                             o[1], o[4], o[2] * o[3] - o[0] * o[5],  //
+                             o[2], o[5], o[0] * o[4] - o[1] * o[3]};
+    Matrix3 direction{};
+    if (!orthonormalise(cosines, 1e-4, &direction))
+        throw FileError(slices.front().path, "Image Orientation (Patient) " + text({o[0], o[1], o[2]}) + ", " +
+                                                 text({o[3], o[4], o[5]}) +
+                                                 ": the row and column directions are not unit and orthogonal");
+    const std::array<double, 3> normal = {direction[2], direction[5], direction[8]};
     for (Slice &s : slices) s.depth = s.position[0] * normal[0] + s.position[1] * normal[1] + s.position[2] * normal[2];
     std::sort(slices.begin(), slices.end(), [](const Slice &a, const Slice &b) { return a.depth < b.depth; });
 
@@ -262,6 +270,8 @@ Volume read_dicom_series(const std::string &folder) {
     v.dims = {first.columns, first.rows, int(slices.size())};
     v.spacing_mm = {first.pixel_spacing[1], first.pixel_spacing[0], step};
     v.origin_mm = first.position;
+    v.direction = direction;
+    v.patient_position = first.patient_position;
     v.kind = VoxelKind::f32;
     v.f32.resize(v.voxel_count());
     const std::size_t plane = std::size_t(first.columns) * std::size_t(first.rows);

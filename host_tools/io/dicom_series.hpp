@@ -12,14 +12,16 @@ namespace drr::io {
 bool is_directory(const std::string &path);
 
 // Reads the regular files of `folder` (not its subfolders) as one CT series: float32 HU voxels,
-// i along a row, j down the columns, k along the slice normal; origin the first slice's Image
-// Position, spacing from Pixel Spacing and the distance between slice positions.
+// i along a row, j down the columns, k along the slice normal (row x column direction); origin the
+// first slice's Image Position, direction the orthonormalised Image Orientation and the normal,
+// spacing from Pixel Spacing and the distance between slice positions, patient_position the
+// Patient Position tag ("" when absent). Any orientation is read (axial, coronal, sagittal,
+// oblique): the direction carries it.
 // Throws FileError, naming the folder or file and the problem, for: a file that is not DICOM or
 // not a CT image (CT Image Storage, modality CT), more than one series, slices of other sizes,
-// pixel spacing or orientation, gantry tilt (a tag or positions off the slice normal), slices at
-// the same position, uneven spacing, missing slices, fewer than two slices, pixel data that is not
-// 16-bit grey, and (until orientations are honoured) an orientation other than axial
-// 1\0\0\0\1\0.
+// pixel spacing, orientation or patient position, row and column directions that are not unit and
+// orthogonal, gantry tilt (a tag or positions off the slice normal), slices at the same position,
+// uneven spacing, missing slices, fewer than two slices, pixel data that is not 16-bit grey.
 Volume read_dicom_series(const std::string &folder);
 
 }  // namespace drr::io

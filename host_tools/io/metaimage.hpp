@@ -3,7 +3,8 @@
 // a separate raw data file, in the dialect ITK and Plastimatch write.
 //
 // Supported: NDims = 3, one channel, MET_SHORT or MET_FLOAT voxels, little-endian, raw or
-// zlib-compressed data, identity direction matrix. Anything else is refused with a FileError
+// zlib-compressed data, any orthonormal direction matrix (TransformMatrix: the voxel axes in the
+// file's frame, one axis per three numbers, as ITK reads it). Anything else is refused with a FileError
 // (io/file_error.hpp) whose message names the file and the key at fault.
 #include <string>
 
@@ -16,7 +17,8 @@ namespace drr::io {
 // path: the header file. For .mhd, ElementDataFile names the data file, relative to the folder of
 //       the header unless it is absolute. The extension is not checked: the header decides.
 // Returns the volume with dims, spacing_mm (ElementSpacing, or ElementSize if that is absent),
-// origin_mm (Offset, Origin or Position; 0 0 0 if none is given, as MetaIO does) and the voxels in
+// origin_mm (Offset, Origin or Position; 0 0 0 if none is given, as MetaIO does), direction
+// (TransformMatrix, Rotation or Orientation, orthonormalised; identity if none) and the voxels in
 // i16 (MET_SHORT) or f32 (MET_FLOAT), i fastest.
 // Required keys: NDims, DimSize, ElementType, ElementSpacing or ElementSize, ElementDataFile
 // (which must be the last key). Throws FileError for anything unsupported, missing, inconsistent or

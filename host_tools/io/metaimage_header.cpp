@@ -19,9 +19,9 @@ namespace {
 constexpr std::size_t max_line_chars = 64 * 1024;
 constexpr std::size_t max_header_chars = 1024 * 1024;
 
-// The direction matrix must be the identity to this tolerance: writers print it from floats, so an
-// exact comparison would refuse matrices that only differ by rounding.
-constexpr double identity_tolerance = 1e-6;
+// The direction's columns must be orthonormal to this tolerance: writers print them from floats
+// (ITK with 6 to 17 digits), so an exact test would refuse matrices that only differ by rounding.
+constexpr double direction_tolerance = 1e-4;
 
 constexpr std::string_view whitespace = " \t\r\n\v\f";
 
@@ -151,14 +151,19 @@ bool read_line(std::istream &in, std::string &line, bool &ended, std::size_t &to
     return any;
 }
 
-void check_identity(const Fields &f, const std::string &key) {
+// The direction of `key`, when given: MetaIO writes one axis per three numbers (ITK's
+// MetaImageIO reads numbers 3a..3a+2 as the direction of axis a), so they are the matrix's columns.
+std::optional<Matrix3> read_direction(const Fields &f, const std::string &key) {
     const std::string *v = f.find(key);
-    if (!v) return;
-    const auto m = f.doubles<9>(key, *v);
+    if (!v) return std::nullopt;
+    const auto axes = f.doubles<9>(key, *v);
+    Matrix3 m{};
     for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c)
-            if (std::fabs(m[std::size_t(3 * r + c)] - (r == c ? 1.0 : 0.0)) > identity_tolerance)
-                f.fail(key + " = " + printable(*v) + ": non-identity direction matrix not supported");
+        for (int c = 0; c < 3; ++c) m[std::size_t(3 * r + c)] = axes[std::size_t(3 * c + r)];
+    Matrix3 exact{};
+    if (!orthonormalise(m, direction_tolerance, &exact))
+        f.fail(key + " = " + printable(*v) + ": the voxel axes are not unit and orthogonal");
+    return exact;
 }
 
 }  // namespace
@@ -294,10 +299,25 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
             first = key;
         }
     }
-    // TransformMatrix, Rotation and Orientation are synonyms too. CenterOfRotation only matters for
-    // a non-identity matrix, and AnatomicalOrientation is a label that ITK itself ignores when it
-    // builds the image direction, so both are ignored.
-    for (const char *key : {"TransformMatrix", "Rotation", "Orientation"}) check_identity(f, key);
+    {
+        // TransformMatrix, Rotation and Orientation are synonyms too, and must agree when repeated.
+        // CenterOfRotation does not move the voxels (ITK ignores it when it reads an image), and
+        // AnatomicalOrientation is a label that ITK itself ignores when it builds the image
+        // direction, so both are ignored.
+        const char *first = nullptr;
+        for (const char *key : {"TransformMatrix", "Rotation", "Orientation"}) {
+            const std::optional<Matrix3> d = read_direction(f, key);
+            if (!d) continue;
+            if (first) {
+                for (std::size_t e = 0; e < 9; ++e)
+                    if (std::fabs((*d)[e] - h.direction[e]) > direction_tolerance)
+                        f.fail(std::string(first) + " and " + key + " disagree");
+            } else {
+                h.direction = *d;
+                first = key;
+            }
+        }
+    }
 
     // 5. Where the voxels are.
     const std::string &df = f.require("ElementDataFile");

@@ -17,6 +17,7 @@ struct MetaHeader {
     std::array<int, 3> dims{0, 0, 0};          // DimSize, each > 0
     std::array<double, 3> spacing_mm{1, 1, 1};  // ElementSpacing (or ElementSize), finite, > 0
     std::array<double, 3> origin_mm{0, 0, 0};   // Offset / Origin / Position, finite
+    Matrix3 direction = identity_matrix;        // TransformMatrix / Rotation / Orientation, orthonormalised
     VoxelKind kind = VoxelKind::i16;            // MET_SHORT or MET_FLOAT
     std::size_t voxel_count = 0;                // product of dims, overflow-checked
     std::size_t data_bytes = 0;                 // voxel_count times the voxel size, overflow-checked

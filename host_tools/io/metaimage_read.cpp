@@ -120,6 +120,7 @@ Volume read_metaimage(const std::string &path) {
     v.dims = h.dims;
     v.spacing_mm = h.spacing_mm;
     v.origin_mm = h.origin_mm;
+    v.direction = h.direction;
     v.kind = h.kind;
     unsigned char *dst = nullptr;
     // Read or inflate straight into the volume's own storage: no second full-size buffer.

@@ -42,10 +42,14 @@ std::string header_text(const Volume &v, bool compressed, std::uint64_t compress
     h += "BinaryDataByteOrderMSB = False\n";
     h += compressed ? "CompressedData = True\n" : "CompressedData = False\n";
     if (compressed) h += "CompressedDataSize = " + std::to_string(compressed_bytes) + "\n";
-    h += "TransformMatrix = 1 0 0 0 1 0 0 0 1\n";
+    // One voxel axis per three numbers: the direction's columns (metaimage_header.cpp).
+    const Matrix3 &d = v.direction;
+    h += "TransformMatrix = " + triple({d[0], d[3], d[6]}) + " " + triple({d[1], d[4], d[7]}) + " " +
+         triple({d[2], d[5], d[8]}) + "\n";
     h += "Offset = " + triple(v.origin_mm) + "\n";
     h += "CenterOfRotation = 0 0 0\n";
-    h += "AnatomicalOrientation = RAI\n";
+    // ITK's label of its identity (LPS axes); it would be wrong for any other direction.
+    if (v.direction == identity_matrix) h += "AnatomicalOrientation = RAI\n";
     h += "ElementSpacing = " + triple(v.spacing_mm) + "\n";
     h += "DimSize = " + std::to_string(v.dims[0]) + " " + std::to_string(v.dims[1]) + " " + std::to_string(v.dims[2]) + "\n";
     h += std::string("ElementType = ") + detail::element_type_name(v.kind) + "\n";
