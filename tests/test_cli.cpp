@@ -582,6 +582,10 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
         // Found by fuzzing: a huge integer wrapped to an int and passed as the detector size.
         {"huge.json", edited(R"("rows": 48)", R"("rows": 2222222222222222512)"), ".rows"},
         {"step.json", edited(R"("threads": 1)", R"("threads": 1, "trilinear_step_mm": -1)"), "trilinear_step_mm"},
+        {"setup.json", edited(R"("file": "ct.mha")", R"("file": "ct.mha", "patient_setup": "HFDR")"),
+         ".ct.patient_setup", "patient setup 'HFDR' is not supported"},
+        {"setup_type.json", edited(R"("file": "ct.mha")", R"("file": "ct.mha", "patient_setup": 1)"),
+         ".ct.patient_setup", "must be a string"},
         {"cut.json", good.substr(0, good.rfind('}')), "not valid JSON", "unexpected end of input"},
         {"text.json", "this is not a scene\n", "not valid JSON", "invalid literal"},
         {"overflow.json", edited(R"("threads": 1)", R"("threads": 1, "isocenter_ct_mm": [0, 1e999, 0])"),

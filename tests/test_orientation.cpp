@@ -258,6 +258,7 @@ TEST_CASE("Patient setups: a setup other than the series', none at all, or an un
     refused(" --ct " + dir / "untagged", "states no Patient Position (0018,5100)");
     refused(" --ct " + dir / "ct.mha" + " --patient-setup HFDL", "patient setup 'HFDL' is not supported");
     refused(" --ct " + dir / "ct.mha" + " --patient-setup hfs", "patient setup 'hfs' is not supported");
+    refused(" --patient-setup HFS", "the default phantom lies in the room's axes already");
     // An untagged series with its setup given is read.
     CHECK(run(render_tool + " --ct " + dir / "untagged" + " --patient-setup HFP --size 8x8 -o " + dir / "x.tif")
               .exit_code == 0);

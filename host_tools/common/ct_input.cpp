@@ -145,6 +145,10 @@ CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, do
     CtInput ct;
     bool series = false;
     if (path.empty()) {
+        // Built in the room's axes (a patient lying HFS): turning it by a setup would misplace it.
+        if (!patient_setup.empty())
+            throw std::invalid_argument("the default phantom lies in the room's axes already: a patient setup (" +
+                                        patient_setup + ") applies to a CT file");
         ct.voxels = phantom::make_torso({256, 256, 256}, {2.0, 2.0, 2.0});
         ct.description = "default torso phantom 256x256x256 at 2 mm";
         units = Units::hu;

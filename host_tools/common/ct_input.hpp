@@ -52,7 +52,8 @@ struct CtInput {
 // ones converted to float); a series with --units mu is refused.
 // patient_setup: "HFS", "FFS", "HFP", "FFP", or "" when not stated: then a series' Patient
 // Position, and the room frame for a MetaImage file or the phantom. A series that states another
-// Patient Position than the one given, or none when none is given, is refused.
+// Patient Position than the one given, or none when none is given, is refused, and so is a setup
+// for the phantom (it lies in the room's axes).
 // Throws io::FileError for a file or series that cannot be read, or a NaN or infinite voxel;
 // std::invalid_argument for an unknown setup name.
 // mu_water_per_mm: 0 for the library default. air_threshold_hu: 0 for the library default.
