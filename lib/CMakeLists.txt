@@ -5,6 +5,7 @@
 # Each feature's files are built only with its DRR_WITH_* option (root CMakeLists.txt); without it,
 # <feature>_off.cpp answers the C API's calls of it with DRR_ERR_UNSUPPORTED (core/features.hpp).
 set(drr_core_sources
+  core/calibration.cpp
   core/context.cpp
   core/geometry.cpp
   core/planner.cpp

@@ -125,8 +125,16 @@ TEST_CASE("The counter sees heap calls of this thread and of OpenMP's threads") 
 TEST_CASE("After init, no call allocates: set volume, set view, render, errors" * needs_a_ray_caster()) {
     const int n = 40;
     const auto voxels = textured_phantom(n);
+    // The same CT again, turned and calibrated: its table is built and read in the context.
+    const drr_calibration_point curve[3] = {{-1000.0, 0.0}, {0.0, 0.019}, {2000.0, 0.05}};
+    drr_volume calibrated = describe_volume(n, 3.0, DRR_VOXEL_I16_HU, voxels.data());
+    calibrated.calibration = curve;
+    calibrated.calibration_points = 3;
+    const double turned[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0};
+    std::copy(turned, turned + 9, calibrated.direction);
     for (int threads : {1, 2, 4}) {
-        const drr_config cfg = make_config(threads, 3, 64, 48, ray_cast_features());
+        drr_config cfg = make_config(threads, 3, 64, 48, ray_cast_features());
+        cfg.calibration = 1;
         const std::vector<int32_t> methods = ray_cast_methods();  // before counting: it allocates
         const int32_t method = methods.front();
         const size_t size = drr_context_size(&cfg);
@@ -153,6 +161,8 @@ TEST_CASE("After init, no call allocates: set volume, set view, render, errors" 
             CHECK(drr_render(ctx, 0, method, &bad_pose, image.data(), image.size()) == DRR_ERR_NOT_FINITE);
             CHECK(drr_render(ctx, 0, method, &pose, image.data(), 3) == DRR_ERR_MEMORY);
             CHECK(drr_set_view(ctx, 5, &views[0]) == DRR_ERR_CAPACITY);
+            CHECK(drr_set_volume(ctx, &calibrated, origin_point()) == DRR_OK);
+            for (int32_t m : methods) CHECK(drr_render(ctx, 1, m, &pose, image.data(), image.size()) == DRR_OK);
             (void)drr_status_string(DRR_ERR_RANGE);
             (void)drr_context_size(&cfg);
         });

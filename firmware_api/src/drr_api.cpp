@@ -1,6 +1,8 @@
 // The C API: translates drr.h's structs to the core's types and statuses, nothing more.
 #include "drr/drr.h"
 
+#include <cstddef>
+
 #include "core/checksum.hpp"
 #include "core/context.hpp"
 #include "core/features.hpp"
@@ -58,13 +60,19 @@ static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS
                   DRR_DIRECTION_TOLERANCE == drr::direction_tolerance,
               "limits must agree");
 
+static_assert(sizeof(drr_calibration_point) == sizeof(drr::CalibrationPoint) &&
+                  offsetof(drr_calibration_point, hu) == offsetof(drr::CalibrationPoint, hu) &&
+                  offsetof(drr_calibration_point, mu_per_mm) == offsetof(drr::CalibrationPoint, mu_per_mm) &&
+                  DRR_MAX_CALIBRATION_POINTS == drr::max_calibration_points,
+              "calibration points are read in place");
+
 static_assert(DRR_DEFAULT_MU_WATER_PER_MM == drr::default_mu_water_per_mm &&
                   DRR_DEFAULT_AIR_THRESHOLD_HU == drr::default_air_threshold_hu,
               "defaults must agree");
 
 drr_status to_c(Status status) { return drr_status(status); }
 
-// Reads a C config; false when it is absent or of another struct size.
+// Reads a C config; false when it is absent, of another struct size or with an unknown calibration flag.
 bool to_core(const drr_config *cfg, drr::Config *out) {
     if (cfg == nullptr || cfg->struct_size != sizeof(drr_config)) return false;
     out->threads = cfg->threads;
@@ -75,6 +83,8 @@ bool to_core(const drr_config *cfg, drr::Config *out) {
     out->trilinear_step_mm = cfg->trilinear_step_mm;
     out->slab_buffer_bytes = cfg->slab_buffer_bytes;
     out->histogram_bins = cfg->histogram_bins;
+    if (cfg->calibration != 0 && cfg->calibration != 1) return false;
+    out->calibration = cfg->calibration == 1;
     return true;
 }
 
@@ -90,6 +100,8 @@ drr::VolumeDesc to_core(const drr_volume &v) {
     out.mu_water_per_mm = v.mu_water_per_mm;
     out.air_threshold_hu = v.air_threshold_hu;
     for (int e = 0; e < 9; ++e) out.direction[e] = v.direction[e];
+    out.calibration = reinterpret_cast<const drr::CalibrationPoint *>(v.calibration);
+    out.calibration_points = v.calibration_points;
     return out;
 }
 

@@ -1,11 +1,13 @@
 #include "context.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <new>
 #include <type_traits>
 
+#include "calibration.hpp"
 #include "features.hpp"
 #include "geometry.hpp"
 #include "render.hpp"
@@ -53,6 +55,14 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     VoxelGrid grid;
     Status status = make_voxel_grid(volume, &grid);
     if (status != Status::ok) return status;
+    const bool calibrated = volume.calibration != nullptr || volume.calibration_points != 0;
+    if (calibrated) {
+        if (!config_.calibration) return Status::unsupported;
+        status = check_calibration(volume.calibration, volume.calibration_points);
+        if (status != Status::ok) return status;
+        // A curve maps HU: float voxels are mu already, and mu of water has no part in it.
+        if (grid.voxel_type != VoxelType::i16_hu || volume.mu_water_per_mm != 0.0) return Status::argument;
+    }
     const double threshold_hu = volume.air_threshold_hu != 0.0 ? volume.air_threshold_hu : default_air_threshold_hu;
     const double mu_water = volume.mu_water_per_mm > 0.0 ? volume.mu_water_per_mm : default_mu_water_per_mm;
     const std::size_t voxel_alignment = grid.voxel_type == VoxelType::i16_hu ? alignof(std::int16_t) : alignof(float);
@@ -61,19 +71,38 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     if ((config_.features & feature_trilinear) != 0 && grid.diagonal_mm() / step > max_trilinear_samples)
         return Status::argument;
     IndexBox tissue;
-    status = scan_voxels(grid, threshold_hu, mu_water, &tissue);
-    if (status != Status::ok) return status;
+    if (calibrated) {
+        // Nothing below can fail, so the old volume's curve may be overwritten now.
+        std::copy(volume.calibration, volume.calibration + volume.calibration_points, calibration_curve());
+        fill_calibration_table(volume.calibration, volume.calibration_points, calibration_table());
+        grid.mu_per_value = 1.0;
+        grid.mu_of_hu = calibration_table();
+        // Air is mu at or below the curve's at the threshold, rounded as the table rounds it;
+        // -1000 or less keeps every mu above 0.
+        const double keep_above_mu =
+            threshold_hu <= -1000.0
+                ? 0.0
+                : double(float(calibrated_mu(volume.calibration, volume.calibration_points, threshold_hu)));
+        tissue = scan_calibrated_voxels(grid, keep_above_mu);
+    } else {
+        status = scan_voxels(grid, threshold_hu, mu_water, &tissue);
+        if (status != Status::ok) return status;
+    }
 
     // Only a light field needs to tell this CT from others (one more pass over the voxels).
     std::uint64_t fingerprint = 0;
     if constexpr (with_lightfield)
-        if (has_lightfield()) fingerprint = drr::ct_fingerprint(grid, mu_water, threshold_hu);
+        if (has_lightfield())
+            fingerprint = drr::ct_fingerprint(grid, mu_water, threshold_hu, volume.calibration,
+                                              calibrated ? volume.calibration_points : 0);
+    grid.mu_of_hu = nullptr;  // the context keeps offsets only (render_grid)
 
     grid_ = grid;
     tissue_ = tissue;
     for (int a = 0; a < 3; ++a) isocenter_ct_mm_[a] = isocenter_ct_mm[a];
     trilinear_step_mm_ = step;
     ct_fingerprint_ = fingerprint;
+    calibration_points_ = calibrated ? volume.calibration_points : 0;
     has_volume_ = true;
     if constexpr (with_lightfield) detach_stale_slabs();
     return Status::ok;
@@ -117,7 +146,8 @@ Status Context::render(int view, Method method, const Pose &pose, float *image, 
 
 Status Context::draw(int view, const ViewDesc &imager, Method method, const Pose &pose, float *image) {
     RenderJob job;
-    job.grid = &grid_;
+    const VoxelGrid grid = render_grid();
+    job.grid = &grid;
     job.clip = tissue_;
     job.method = method;
     job.trilinear_step_mm = trilinear_step_mm_;

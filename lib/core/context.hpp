@@ -80,6 +80,14 @@ private:
     T *at(std::size_t offset) {
         return reinterpret_cast<T *>(reinterpret_cast<char *>(this) + offset);
     }
+    float *calibration_table() { return at<float>(layout_.calibration_table); }
+    CalibrationPoint *calibration_curve() { return at<CalibrationPoint>(layout_.calibration_points); }
+    // The grid a render walks: the context's, with the calibration table when the volume has a curve.
+    VoxelGrid render_grid() {
+        VoxelGrid grid = grid_;
+        if (calibration_points_ > 0) grid.mu_of_hu = calibration_table();
+        return grid;
+    }
     bool has_lightfield() const { return (config_.features & feature_lightfield) != 0; }
     Vec3 isocenter() const { return vec(isocenter_ct_mm_); }
     // Status::ok when `method` is known and configured.
@@ -112,6 +120,7 @@ private:
     double trilinear_step_mm_ = 1.0;
     std::uint64_t views_set_ = 0;
     std::uint64_t ct_fingerprint_ = 0;  // light field only: of the volume set
+    int calibration_points_ = 0;        // the volume's curve (points at layout_.calibration_points); 0: none
 };
 
 }  // namespace drr

@@ -86,7 +86,8 @@ Status Context::render_slab_slice(const SlabHeader &header, int iu, int iv, floa
     double low[3], high[3];
     box_in_ct(grid_, tissue_.empty() ? grid_.whole() : tissue_, low, high);
     RenderJob job;
-    job.grid = &grid_;
+    const VoxelGrid grid = render_grid();
+    job.grid = &grid;
     job.clip = tissue_;
     job.method = Method::siddon;
     job.fan = slab_slice_fan(g, iu, iv, slab_far_depth(g, vec(low), vec(high)));

@@ -11,7 +11,8 @@ namespace drr {
 // builds for, so a slab built on the host checks against the controller's copy of the CT.
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "fingerprints assume little-endian voxels");
 
-std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, double air_threshold_hu) {
+std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, double air_threshold_hu,
+                             const CalibrationPoint *calibration, int calibration_points) {
     Checksum64 sum(0x4354u);  // "CT"
     const auto add_double = [&sum](double x) { sum.add(&x, sizeof x); };
     for (int a = 0; a < 3; ++a) {
@@ -26,6 +27,10 @@ std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, doub
     sum.add(&type, sizeof type);
     add_double(mu_water_per_mm);
     add_double(air_threshold_hu);
+    for (int p = 0; p < calibration_points; ++p) {
+        add_double(calibration[p].hu);
+        add_double(calibration[p].mu_per_mm);
+    }
     const std::size_t voxel_bytes = grid.voxel_type == VoxelType::i16_hu ? 2 : 4;
     sum.add(grid.voxels,
             std::size_t(grid.dims[0]) * std::size_t(grid.dims[1]) * std::size_t(grid.dims[2]) * voxel_bytes);

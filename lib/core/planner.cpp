@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "calibration.hpp"
 #include "context.hpp"
 #include "features.hpp"
 #include "similarity.hpp"
@@ -79,6 +80,12 @@ Status plan_layout(const Config &config, Layout *out) {
                 layout.total += align_up(similarity_histogram_bytes(config.threads, config.histogram_bins));
             }
         }
+    }
+    if (config.calibration) {
+        layout.calibration_table = layout.total;
+        layout.total += align_up(calibration_table_entries * sizeof(float));
+        layout.calibration_points = layout.total;
+        layout.total += align_up(std::size_t(max_calibration_points) * sizeof(CalibrationPoint));
     }
     if (config.slab_buffer_bytes != 0) {
         // The buffers must fit the address space with the rest (a 32-bit controller).

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "calibration.hpp"
 #include "raycast.hpp"
 #include "siddon_walk.hpp"
 
@@ -248,7 +249,12 @@ double siddon_line_integral(const VoxelGrid &grid, const IndexBox &clip, const d
     SiddonWalk w;
     if (!plan_siddon_walk(grid, clip, source, target, &w)) return 0.0;
     double sum;
-    if (grid.voxel_type == VoxelType::i16_hu)
+    if (grid.voxel_type == VoxelType::i16_hu && grid.mu_of_hu != nullptr) {
+        const float *mu_of_hu = grid.mu_of_hu;  // a calibration curve: mu per HU, summed in double
+        sum = walk<double>(static_cast<const std::int16_t *>(grid.voxels), w, [mu_of_hu](std::int16_t hu) {
+            return double(mu_of_hu[int(hu) + calibration_table_offset]);
+        });
+    } else if (grid.voxel_type == VoxelType::i16_hu)
         sum = double(walk<std::int64_t>(static_cast<const std::int16_t *>(grid.voxels), w, hu_shifted));
     else
         sum = walk<double>(static_cast<const float *>(grid.voxels), w, [](float mu) { return double(mu); });

@@ -98,7 +98,8 @@ void packet_sums(const std::int16_t *voxels, const SiddonWalk *walks, int count,
 namespace drr {
 
 SiddonPacketRead siddon_packet_read(const VoxelGrid &grid, const IndexBox &clip) {
-    if (grid.voxel_type != VoxelType::i16_hu || clip.empty()) return SiddonPacketRead::none;
+    // Packets sum HU + 1000 in integers: the linear formula only, not a calibration curve.
+    if (grid.voxel_type != VoxelType::i16_hu || grid.mu_of_hu != nullptr || clip.empty()) return SiddonPacketRead::none;
     if (!(__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw")))
         return SiddonPacketRead::none;

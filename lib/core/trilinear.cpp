@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "calibration.hpp"
 #include "raycast.hpp"
 #include "trilinear_ray.hpp"
 
@@ -92,7 +93,11 @@ double trilinear_line_integral(const VoxelGrid &grid, const IndexBox &clip, doub
     Ray ray;
     if (!make_ray(source, target, &ray)) return 0.0;
     double sum;
-    if (grid.voxel_type == VoxelType::i16_hu)
+    if (grid.voxel_type == VoxelType::i16_hu && grid.mu_of_hu != nullptr) {
+        const float *mu_of_hu = grid.mu_of_hu;  // a calibration curve: mu of each corner, then interpolated
+        sum = integrate(static_cast<const std::int16_t *>(grid.voxels), grid, clip, step_mm, source, ray,
+                        [mu_of_hu](std::int16_t hu) { return mu_of_hu[int(hu) + calibration_table_offset]; });
+    } else if (grid.voxel_type == VoxelType::i16_hu)
         sum = integrate(static_cast<const std::int16_t *>(grid.voxels), grid, clip, step_mm, source, ray,
                         [](std::int16_t hu) { return hu_kernel_value(hu); });
     else

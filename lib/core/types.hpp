@@ -19,6 +19,7 @@ inline constexpr double max_rotation_deg = 360.0;   // drr.h: DRR_MAX_ROTATION_D
 inline constexpr double max_line_integral = 1.0e9;  // drr.h: DRR_MAX_LINE_INTEGRAL
 inline constexpr double min_spacing_mm = 1.0e-3;
 inline constexpr double max_trilinear_samples = 4194304.0;
+inline constexpr int max_calibration_points = 64;  // drr.h: DRR_MAX_CALIBRATION_POINTS
 
 enum Feature : std::uint32_t {
     feature_siddon = 1u << 0,
@@ -42,6 +43,13 @@ struct Config {
     double trilinear_step_mm = 0.0;  // 0: the volume's smallest spacing
     std::uint64_t slab_buffer_bytes = 0;  // per view, for loaded slabs (light field only)
     int histogram_bins = 0;               // registration: joint histogram bins for mutual information; 0: none
+    bool calibration = false;             // room for a calibration curve and its table of mu per HU
+};
+
+// One point of a HU-to-attenuation curve (drr_calibration_point).
+struct CalibrationPoint {
+    double hu;
+    double mu_per_mm;
 };
 
 inline constexpr double default_mu_water_per_mm = 0.02;
@@ -56,6 +64,8 @@ struct VolumeDesc {
     double mu_water_per_mm = 0.0;   // 0: default_mu_water_per_mm
     double air_threshold_hu = 0.0;  // 0: default_air_threshold_hu
     double direction[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};  // all zero: the identity
+    const CalibrationPoint *calibration = nullptr;      // nullptr: the linear formula
+    int calibration_points = 0;
 };
 
 struct ViewDesc {

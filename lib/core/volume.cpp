@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "calibration.hpp"
+
 namespace drr {
 namespace {
 
@@ -154,6 +156,19 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out) {
     grid.stride[2] = std::ptrdiff_t(desc.dims[0]) * desc.dims[1];
     *out = grid;
     return Status::ok;
+}
+
+IndexBox scan_calibrated_voxels(const VoxelGrid &grid, double keep_above_mu) {
+    const auto *voxels = static_cast<const std::int16_t *>(grid.voxels);
+    const float *mu_of_hu = grid.mu_of_hu;
+    const auto is_tissue = [mu_of_hu, keep_above_mu](std::int16_t hu) {
+        return double(mu_of_hu[int(hu) + calibration_table_offset]) > keep_above_mu;
+    };
+    IndexBox box = empty_box_to_grow(grid);
+    for (int k = 0; k < grid.dims[2]; ++k)
+        for (int j = 0; j < grid.dims[1]; ++j)
+            grow_by_row(voxels + j * grid.stride[1] + k * grid.stride[2], grid.dims[0], j, k, is_tissue, &box);
+    return box;
 }
 
 Status scan_voxels(const VoxelGrid &grid, double air_threshold_hu, double mu_water_per_mm, IndexBox *out) {

@@ -32,6 +32,10 @@ struct VoxelGrid {
     VoxelType voxel_type = VoxelType::i16_hu;
     const void *voxels = nullptr;
     double mu_per_value = 0.0;
+    // int16 voxels with a calibration curve: mu per mm of each HU, table[hu + 32768]
+    // (calibration.hpp), and mu_per_value 1. Set in the copy a render works on, never in the
+    // context's own grid (a context holds no pointers into itself).
+    const float *mu_of_hu = nullptr;
     std::ptrdiff_t stride[3] = {0, 0, 0};  // in voxels: 1, nx, nx * ny
 
     IndexBox whole() const { return IndexBox{{0, 0, 0}, {dims[0] - 1, dims[1] - 1, dims[2] - 1}}; }
@@ -54,11 +58,16 @@ Status make_voxel_grid(const VolumeDesc &desc, VoxelGrid *out);
 // Writes *out only on success; an all-air volume gives an empty box.
 Status scan_voxels(const VoxelGrid &grid, double air_threshold_hu, double mu_water_per_mm, IndexBox *out);
 
+// The same for int16 voxels read through grid.mu_of_hu: tissue is what has mu above keep_above_mu.
+IndexBox scan_calibrated_voxels(const VoxelGrid &grid, double keep_above_mu);
+
 // Fingerprint of a CT as its line integrals see it: dimensions, spacing, origin, direction (when
 // not the identity, so that an axis-aligned CT keeps the fingerprint it had before directions),
-// voxel type, every voxel's bytes, mu of water and the air threshold. One pass over the voxels. Light field
+// voxel type, every voxel's bytes, mu of water, the air threshold and a calibration curve's points
+// (when it has one). One pass over the voxels. Light field
 // only (ct_fingerprint.cpp).
-std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, double air_threshold_hu);
+std::uint64_t ct_fingerprint(const VoxelGrid &grid, double mu_water_per_mm, double air_threshold_hu,
+                             const CalibrationPoint *calibration, int calibration_points);
 
 // The box in mm (voxel faces) of the voxels in `box`, in the grid frame.
 void box_in_mm(const VoxelGrid &grid, const IndexBox &box, double low[3], double high[3]);

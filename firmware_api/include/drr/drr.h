@@ -156,7 +156,21 @@ typedef struct drr_config {
     int32_t histogram_bins;     /* in: with DRR_FEATURE_REGISTRATION, bins per image of the joint histogram
                                   of DRR_MEASURE_MUTUAL_INFORMATION (2..256; threads * bins^2 counts are
                                   reserved); 0 = no mutual information. Must be 0 without registration. */
+    int32_t calibration;        /* in: 1 = the context can hold a calibration curve (drr_volume.calibration):
+                                  its points and a table of mu for every int16 HU, 256 KiB; 0 = none
+                                  (a volume with a curve is then DRR_ERR_UNSUPPORTED) */
 } drr_config;
+
+/* One point of a calibration curve (drr_volume.calibration): the linear attenuation per mm that a
+ * voxel of `hu` Hounsfield units has in this beam, as a clinic measures it with a phantom of
+ * known materials (the usual bilinear form: three points, air, water and a bone). */
+typedef struct drr_calibration_point {
+    double hu;        /* in: Hounsfield units, finite */
+    double mu_per_mm; /* in: linear attenuation per mm at hu, finite, 0..DRR_MAX_MU_PER_MM */
+} drr_calibration_point;
+
+/* Most points a calibration curve may have. */
+#define DRR_MAX_CALIBRATION_POINTS 64
 
 /* A CT volume. The voxels are borrowed: they must stay valid and unchanged while the context
  * uses them (until the next drr_set_volume() or the end of the context).
@@ -181,6 +195,16 @@ typedef struct drr_volume {
                                   air: rays are clipped to the tight box of the others, found once.
                                   0 = -900 HU; -1000 (or less) leaves out only voxels of exactly
                                   zero mu, so images are exactly those of the whole volume. */
+    const drr_calibration_point *calibration; /* in: the clinic's HU-to-attenuation curve for
+                                  int16 HU voxels, replacing the linear formula: mu is linear in HU
+                                  between consecutive points and constant beyond the first and the
+                                  last. HU strictly increasing (DRR_ERR_ARGUMENT), finite
+                                  (DRR_ERR_NOT_FINITE), mu >= 0 (DRR_ERR_ARGUMENT) and <=
+                                  DRR_MAX_MU_PER_MM (DRR_ERR_RANGE). Copied into the context (not
+                                  borrowed); needs drr_config.calibration (DRR_ERR_UNSUPPORTED),
+                                  int16 voxels and mu_water_per_mm 0 (DRR_ERR_ARGUMENT). The air
+                                  threshold then compares the curve's mu. NULL = the linear formula. */
+    int32_t calibration_points; /* in: points of `calibration`, 2..DRR_MAX_CALIBRATION_POINTS; 0 with NULL */
     double direction[9];       /* in: row-major 3x3 whose columns are e_i, e_j, e_k (see above);
                                   all zero = the identity (voxel axes along the CT axes); else
                                   finite and orthonormal within DRR_DIRECTION_TOLERANCE (a mirror
