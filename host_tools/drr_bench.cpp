@@ -28,6 +28,7 @@ struct Options {
     std::string ct;
     std::string units = "hu";
     std::string patient_setup;
+    std::string calibration;
     double mu_water = 0.0;
     std::string size = "512x512";
     double detector_mm = 400.0;
@@ -71,7 +72,13 @@ int run(const Options &o) {
     if (methods.empty()) throw std::invalid_argument("--methods names neither siddon nor trilinear");
     const std::vector<double> angles = view_angles(o);
 
-    CtInput ct = load_ct(o.ct, units_from_name(o.units), o.mu_water, 0.0, o.patient_setup);
+    CtRequest request;
+    request.path = o.ct;
+    request.units = units_from_name(o.units);
+    request.mu_water_per_mm = o.mu_water;
+    request.patient_setup = o.patient_setup;
+    if (!o.calibration.empty()) request.calibration = read_calibration_curve(o.calibration);
+    CtInput ct = load_ct(request);
     const std::array<double, 3> iso = ct.in_ct_frame(ct.voxels.centre_mm());
     PeerGeometry g;
     g.sad_mm = o.sad;
@@ -83,8 +90,10 @@ int run(const Options &o) {
 
     std::map<int, std::unique_ptr<Session>> sessions;
     for (int threads : thread_counts) {
-        auto session = std::make_unique<Session>(make_config(threads, int(angles.size()), size[0], size[1],
-                                                             DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR, o.step));
+        drr_config config = make_config(threads, int(angles.size()), size[0], size[1],
+                                        DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR, o.step);
+        config.calibration = ct.calibration.empty() ? 0 : 1;
+        auto session = std::make_unique<Session>(config);
         session->set_volume(ct.volume, iso.data());
         for (std::size_t v = 0; v < angles.size(); ++v) session->set_view(int(v), make_view(o, g, angles[v]));
         sessions[threads] = std::move(session);
@@ -142,6 +151,8 @@ int run(const Options &o) {
     if (!o.plastimatch) return 0;
     if (o.ct.empty()) throw std::invalid_argument("--plastimatch needs --ct (Plastimatch reads the file)");
     // Plastimatch ignores a MetaImage's direction matrix (PLASTIMATCH.md): like for like needs none.
+    if (!o.calibration.empty())
+        throw std::invalid_argument("--plastimatch compares the linear formula: Plastimatch has no calibration curve");
     if (ct.voxels.direction != drr::io::identity_matrix || ct.setup != PatientSetup::room)
         throw std::invalid_argument(
             "--plastimatch needs a CT whose voxel axes are the room's: Plastimatch ignores "
@@ -193,6 +204,8 @@ int main(int argc, char **argv) {
                    "phantom (256^3 at 2 mm)")
         ->check(CLI::ExistingPath);
     app.add_option("--units", o.units, "what the CT's voxels hold: hu or mu")->capture_default_str();
+    app.add_option("--calibration", o.calibration, "CSV of the HU-to-mu curve, replacing the linear formula")
+        ->check(CLI::ExistingFile);
     app.add_option("--patient-setup", o.patient_setup,
                    "HFS, FFS, HFP or FFP (default: a series' Patient Position, else the CT's axes are the room's)");
     app.add_option("--mu-water", o.mu_water, "mu of water per mm (0: 0.02; Plastimatch uses 0.022)")

@@ -37,6 +37,7 @@ struct Options {
     int threads = int(std::max(1u, std::thread::hardware_concurrency()));
     std::string units = "hu";
     std::string patient_setup;
+    std::string calibration;
     double mu_water = 0.0;
     double air_threshold = 0.0;
     std::string output;
@@ -59,6 +60,7 @@ drr::tools::Scene scene_of(const Options &o, bool threads_given) {
     scene.mu_water_per_mm = o.mu_water;
     scene.air_threshold_hu = o.air_threshold;
     scene.patient_setup = o.patient_setup;
+    scene.calibration_file = o.calibration;
     if (!o.isocenter.empty()) {
         scene.has_isocenter = true;
         scene.isocenter_ct_mm = parse_triple(o.isocenter, "--isocenter");
@@ -161,6 +163,10 @@ int main(int argc, char **argv) {
             ->capture_default_str());
     scene_options.push_back(
         app.add_option("--mu-water", o.mu_water, "mu of water per mm for HU (0: 0.02)")->capture_default_str());
+    scene_options.push_back(app.add_option("--calibration", o.calibration,
+                                           "CSV of the HU-to-mu curve (HU, mu per mm per line), replacing the "
+                                           "linear formula of --mu-water")
+                                ->check(CLI::ExistingFile));
     scene_options.push_back(
         app.add_option("--air-threshold", o.air_threshold,
                        "HU at or below which voxels count as air, left out of the ray box (0: -900)")

@@ -238,3 +238,26 @@ TEST_CASE("Calibration: slabs are built through the curve and know it by the fin
 }
 
 }  // namespace
+
+namespace {
+
+TEST_CASE("drr_calibrated_mu: the curve's value at any HU, and the curve's status when it is bad") {
+    for (double hu : {-5000.0, -1000.0, -999.5, -700.0, -123.25, 0.0, 999.0, 2500.0, 3000.0, 1e9}) {
+        double mu = -1.0;
+        REQUIRE(drr_calibrated_mu(curve, curve_points, hu, &mu) == DRR_OK);
+        CHECK(mu == doctest::Approx(curve_at(hu)).epsilon(1e-15));
+    }
+    double mu = -1.0;
+    CHECK(drr_calibrated_mu(curve, curve_points, -inf_value, &mu) == DRR_OK);
+    CHECK(mu == 0.0);
+    mu = -1.0;
+    CHECK(drr_calibrated_mu(curve, curve_points, nan_value, &mu) == DRR_ERR_NOT_FINITE);
+    CHECK(drr_calibrated_mu(curve, 1, 0.0, &mu) == DRR_ERR_ARGUMENT);
+    CHECK(drr_calibrated_mu(nullptr, 2, 0.0, &mu) == DRR_ERR_ARGUMENT);
+    CHECK(drr_calibrated_mu(curve, curve_points, 0.0, nullptr) == DRR_ERR_ARGUMENT);
+    const drr_calibration_point backwards[2] = {{100.0, 0.01}, {-100.0, 0.02}};
+    CHECK(drr_calibrated_mu(backwards, 2, 0.0, &mu) == DRR_ERR_ARGUMENT);
+    CHECK(mu == -1.0);  // untouched on failure
+}
+
+}  // namespace

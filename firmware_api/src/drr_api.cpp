@@ -1,8 +1,10 @@
 // The C API: translates drr.h's structs to the core's types and statuses, nothing more.
 #include "drr/drr.h"
 
+#include <cmath>
 #include <cstddef>
 
+#include "core/calibration.hpp"
 #include "core/checksum.hpp"
 #include "core/context.hpp"
 #include "core/features.hpp"
@@ -259,6 +261,16 @@ drr_status drr_view_from_gantry(double sad_mm, double sid_mm, double gantry_deg,
     const Status status = drr::view_from_gantry(sad_mm, sid_mm, gantry_deg, cols, rows, pixel_mm, &view);
     if (status != Status::ok) return to_c(status);
     *out = copy_view<drr_view>(view);
+    return DRR_OK;
+}
+
+drr_status drr_calibrated_mu(const drr_calibration_point *points, int32_t count, double hu, double *mu_per_mm) {
+    if (mu_per_mm == nullptr) return DRR_ERR_ARGUMENT;
+    const auto *curve = reinterpret_cast<const drr::CalibrationPoint *>(points);
+    const Status status = drr::check_calibration(curve, count);
+    if (status != Status::ok) return to_c(status);
+    if (std::isnan(hu)) return DRR_ERR_NOT_FINITE;
+    *mu_per_mm = drr::calibrated_mu(curve, count, hu);
     return DRR_OK;
 }
 

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <sstream>
 #include <stdexcept>
 
+#include "io/calibration_csv.hpp"
 #include "io/dicom_series.hpp"
 #include "io/file_error.hpp"
 #include "io/metaimage.hpp"
@@ -16,6 +18,16 @@ namespace {
 // Float HU to float mu, with the formula of DESIGN.md (the one the firmware applies to int16).
 void hu_to_mu(io::Volume &v, double mu_water) {
     for (float &value : v.f32) value = float(mu_water * std::max(0.0, 1.0 + double(value) / 1000.0));
+}
+
+// Float HU to float mu through a calibration curve, by the firmware's own evaluation of it.
+void calibrated_hu_to_mu(io::Volume &v, const std::vector<drr_calibration_point> &curve) {
+    for (float &value : v.f32) {
+        double mu = 0.0;
+        if (drr_calibrated_mu(curve.data(), int32_t(curve.size()), double(value), &mu) != DRR_OK)
+            throw std::invalid_argument("calibration curve refused by the firmware");  // checked before: not reached
+        value = float(mu);
+    }
 }
 
 // Float HU that are whole numbers within int16 (as Plastimatch and most scanners write them)
@@ -139,9 +151,45 @@ drr_volume describe(const io::Volume &v, const io::Matrix3 &to_room, double mu_w
     return volume;
 }
 
-CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, double air_threshold_hu,
-                const std::string &patient_setup) {
+void check_calibration_curve(const std::vector<drr_calibration_point> &curve, const std::string &where) {
+    const auto fail = [&where](std::size_t p, const drr_calibration_point &point, const std::string &problem) {
+        std::ostringstream text;
+        text << where << ": point " << p + 1 << " (HU " << point.hu << ", mu " << point.mu_per_mm
+             << " per mm): " << problem;
+        throw std::invalid_argument(text.str());
+    };
+    if (curve.size() < 2 || curve.size() > DRR_MAX_CALIBRATION_POINTS)
+        throw std::invalid_argument(where + ": a calibration curve has 2 to " +
+                                    std::to_string(DRR_MAX_CALIBRATION_POINTS) + " points, this one " +
+                                    std::to_string(curve.size()));
+    for (std::size_t p = 0; p < curve.size(); ++p) {
+        const drr_calibration_point &point = curve[p];
+        if (!std::isfinite(point.hu) || !std::isfinite(point.mu_per_mm)) fail(p, point, "not finite");
+        if (p > 0 && !(point.hu > curve[p - 1].hu)) fail(p, point, "HU must increase from point to point");
+        if (point.mu_per_mm < 0.0) fail(p, point, "an attenuation is not negative");
+        if (point.mu_per_mm > DRR_MAX_MU_PER_MM)
+            fail(p, point, "above " + std::to_string(DRR_MAX_MU_PER_MM) + " per mm, no material's attenuation");
+    }
+}
+
+std::vector<drr_calibration_point> read_calibration_curve(const std::string &path) {
+    std::vector<drr_calibration_point> curve;
+    for (const io::CurvePoint &p : io::read_calibration_csv(path)) curve.push_back({p[0], p[1]});
+    check_calibration_curve(curve, path);
+    return curve;
+}
+
+CtInput load_ct(const CtRequest &request) {
+    const std::string &path = request.path, &patient_setup = request.patient_setup;
+    Units units = request.units;
     if (!patient_setup.empty()) patient_setup_from_name(patient_setup);  // a typo fails before a long read
+    const bool calibrated = !request.calibration.empty();
+    if (calibrated) {
+        check_calibration_curve(request.calibration, "calibration curve");
+        if (units != Units::hu) throw std::invalid_argument("a calibration curve maps HU: it needs units hu");
+        if (request.mu_water_per_mm != 0.0)
+            throw std::invalid_argument("a calibration curve replaces the linear formula: leave mu of water at 0");
+    }
     CtInput ct;
     bool series = false;
     if (path.empty()) {
@@ -164,12 +212,22 @@ CtInput load_ct(const std::string &path, Units units, double mu_water_per_mm, do
         ct.description = path;
         if (ct.voxels.kind == io::VoxelKind::f32) check_finite(ct.voxels, path);
     }
-    const double mu_water = mu_water_per_mm > 0.0 ? mu_water_per_mm : DRR_DEFAULT_MU_WATER_PER_MM;
-    if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32 && !float_hu_to_short(ct.voxels))
-        hu_to_mu(ct.voxels, mu_water);
+    const double mu_water = request.mu_water_per_mm > 0.0 ? request.mu_water_per_mm : DRR_DEFAULT_MU_WATER_PER_MM;
+    if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32 && !float_hu_to_short(ct.voxels)) {
+        if (calibrated)
+            calibrated_hu_to_mu(ct.voxels, request.calibration);
+        else
+            hu_to_mu(ct.voxels, mu_water);
+    }
     if (units == Units::mu && ct.voxels.kind == io::VoxelKind::i16) short_to_float(ct.voxels);
     ct.setup = resolve_setup(patient_setup, ct.voxels, path.empty() ? "default phantom" : path, series);
-    ct.volume = describe(ct.voxels, patient_to_room(ct.setup), mu_water_per_mm, air_threshold_hu);
+    ct.volume = describe(ct.voxels, patient_to_room(ct.setup), request.mu_water_per_mm, request.air_threshold_hu);
+    // int16 HU go through the curve in the firmware; float voxels are mu already.
+    if (calibrated && ct.voxels.kind == io::VoxelKind::i16) {
+        ct.calibration = request.calibration;
+        ct.volume.calibration = ct.calibration.data();
+        ct.volume.calibration_points = int32_t(ct.calibration.size());
+    }
     return ct;
 }
 

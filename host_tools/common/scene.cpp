@@ -217,7 +217,8 @@ Scene scene_from_json(const json &j, const std::string &where) {
     Scene scene = default_scene();
     if (j.contains("ct")) {
         const json &ct = j["ct"];
-        only_keys(ct, {"file", "units", "mu_water_per_mm", "air_threshold_hu", "patient_setup"}, where + ".ct");
+        only_keys(ct, {"file", "units", "mu_water_per_mm", "air_threshold_hu", "patient_setup", "calibration"},
+                  where + ".ct");
         if (ct.contains("file")) {
             if (!ct["file"].is_string()) fail(where + ".ct.file", "must be a string (empty: default phantom)");
             scene.ct_file = ct["file"].get<std::string>();
@@ -233,6 +234,25 @@ Scene scene_from_json(const json &j, const std::string &where) {
             scene.mu_water_per_mm = number(ct["mu_water_per_mm"], where + ".ct.mu_water_per_mm");
         if (ct.contains("air_threshold_hu"))
             scene.air_threshold_hu = number(ct["air_threshold_hu"], where + ".ct.air_threshold_hu");
+        if (ct.contains("calibration")) {
+            const json &c = ct["calibration"];
+            const std::string key = where + ".ct.calibration";
+            if (c.is_string()) {
+                scene.calibration_file = c.get<std::string>();
+            } else if (c.is_array()) {
+                for (const json &point : c) {
+                    const std::array<double, 2> p = numbers<2>(point, key);
+                    scene.calibration.push_back({p[0], p[1]});
+                }
+                try {
+                    check_calibration_curve(scene.calibration, key);
+                } catch (const std::invalid_argument &e) {
+                    throw std::runtime_error(e.what());
+                }
+            } else {
+                fail(key, "must be a CSV file name or an array of [HU, mu per mm] points");
+            }
+        }
         if (ct.contains("patient_setup")) {
             if (!ct["patient_setup"].is_string()) fail(where + ".ct.patient_setup", "must be a string");
             scene.patient_setup = ct["patient_setup"].get<std::string>();
@@ -348,15 +368,34 @@ std::string scene_json(const Scene &scene) {
              {"file", scene.slab.file},
              {"loaded", scene.slab.loaded}}}};
     if (!scene.patient_setup.empty()) j["ct"]["patient_setup"] = scene.patient_setup;
+    if (!scene.calibration_file.empty()) j["ct"]["calibration"] = scene.calibration_file;
+    if (!scene.calibration.empty()) {
+        json points = json::array();
+        for (const drr_calibration_point &p : scene.calibration) points.push_back({p.hu, p.mu_per_mm});
+        j["ct"]["calibration"] = points;
+    }
     if (scene.has_isocenter) j["isocenter_ct_mm"] = scene.isocenter_ct_mm;
     return j.dump(2) + "\n";
 }
 
+bool scene_has_calibration(const Scene &scene) { return !scene.calibration_file.empty() || !scene.calibration.empty(); }
+
 CtInput load_scene_ct(const Scene &scene) {
-    std::string path = scene.ct_file;
-    if (!path.empty() && std::filesystem::path(path).is_relative() && !scene.directory.empty())
-        path = (std::filesystem::path(scene.directory) / path).string();
-    return load_ct(path, scene.units, scene.mu_water_per_mm, scene.air_threshold_hu, scene.patient_setup);
+    const auto in_scene_folder = [&scene](std::string path) {
+        if (!path.empty() && std::filesystem::path(path).is_relative() && !scene.directory.empty())
+            path = (std::filesystem::path(scene.directory) / path).string();
+        return path;
+    };
+    CtRequest request;
+    request.path = in_scene_folder(scene.ct_file);
+    request.units = scene.units;
+    request.mu_water_per_mm = scene.mu_water_per_mm;
+    request.air_threshold_hu = scene.air_threshold_hu;
+    request.patient_setup = scene.patient_setup;
+    request.calibration = scene.calibration_file.empty()
+                              ? scene.calibration
+                              : read_calibration_curve(in_scene_folder(scene.calibration_file));
+    return load_ct(request);
 }
 
 std::array<double, 3> scene_isocenter(const Scene &scene, const CtInput &ct) {
@@ -372,6 +411,7 @@ drr_config scene_config(const Scene &scene, uint64_t slab_bytes) {
     drr_config config =
         make_config(scene.threads, int(scene.views.size()), cols, rows, scene.features, scene.trilinear_step_mm);
     if ((scene.features & DRR_FEATURE_LIGHTFIELD) && scene.slab.loaded) config.slab_buffer_bytes = slab_bytes;
+    config.calibration = scene_has_calibration(scene) ? 1 : 0;
     return config;
 }
 

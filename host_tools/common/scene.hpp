@@ -28,6 +28,8 @@ struct Scene {
     double mu_water_per_mm = 0.0;   // 0: library default
     double air_threshold_hu = 0.0;  // 0: library default
     std::string patient_setup;      // HFS, FFS, HFP, FFP; "": a series' own, else the room frame (load_ct)
+    std::string calibration_file;   // CSV of the HU-to-mu curve (io/calibration_csv.hpp); or
+    std::vector<drr_calibration_point> calibration;  // the curve given in the scene; both empty: none
     bool has_isocenter = false;     // else the volume centre
     std::array<double, 3> isocenter_ct_mm{0, 0, 0};  // in the CT file's frame (a plan's isocentre)
     std::vector<drr_view> views;
@@ -53,7 +55,10 @@ Scene parse_scene(const std::string &text, const std::string &path);
 // The scene in JSON, as load_scene() reads it.
 std::string scene_json(const Scene &scene);
 
-// The CT of the scene (its file, or the default phantom).
+// Whether the scene reads its CT through a calibration curve (in the file or given in the scene).
+bool scene_has_calibration(const Scene &scene);
+
+// The CT of the scene (its file, or the default phantom), with its curve.
 CtInput load_scene_ct(const Scene &scene);
 
 // The isocentre the scene puts the CT at: its own, or the centre of `ct`; in the firmware's CT

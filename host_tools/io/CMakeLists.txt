@@ -1,6 +1,7 @@
 # drr_io: host-side file formats (MetaImage CT volumes, DICOM CT series, TIFF DRRs, PNG/TIFF previews).
 # Includes read "io/metaimage.hpp", so the include directory is host_tools/.
 add_library(drr_io STATIC
+  calibration_csv.cpp
   dicom_series.cpp
   volume.cpp
   metaimage_header.cpp

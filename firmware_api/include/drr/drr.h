@@ -305,6 +305,15 @@ DRR_NODISCARD drr_status drr_set_view(drr_context *ctx, int32_t index, const drr
 DRR_NODISCARD drr_status drr_view_from_gantry(double sad_mm, double sid_mm, double gantry_deg, int32_t cols,
                                               int32_t rows, double pixel_mm, drr_view *out);
 
+/* The calibration curve `points` (count of them, as drr_volume.calibration takes it) at `hu`: linear
+ * between neighbouring points, constant beyond the first and the last; the same value, rounded to
+ * float, that a render reads for an int16 voxel of that HU. For hosts that convert float HU to mu
+ * themselves, and to check a curve before use.
+ * Returns DRR_OK and writes *mu_per_mm; the curve's status (drr_volume.calibration) otherwise,
+ * DRR_ERR_ARGUMENT for a NULL output, DRR_ERR_NOT_FINITE for a NaN hu (infinities clamp). */
+DRR_NODISCARD drr_status drr_calibrated_mu(const drr_calibration_point *points, int32_t count, double hu,
+                                           double *mu_per_mm);
+
 /*
  * Renders the DRR of view `view` with the CT at `pose`.
  *   method:    DRR_METHOD_SIDDON, DRR_METHOD_TRILINEAR or DRR_METHOD_LIGHTFIELD, which must be in the

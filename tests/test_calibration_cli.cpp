@@ -1,0 +1,89 @@
+// Calibration curves through the tools: a CSV given to drr-render (or a curve in a scene file)
+// replaces the linear formula as the closed form says; bad curves are refused naming the point.
+#include <doctest/doctest.h>
+
+#include <fstream>
+#include <string>
+
+#include "cli_support.hpp"
+#include "io/tiff.hpp"
+
+namespace {
+
+using namespace drr::test;
+
+void write_text(const std::string &path, const std::string &text) { std::ofstream(path) << text; }
+
+// The central pixel of a 9x7 gantry-0 DRR of `ct` with `options`.
+float central_pixel(const Workdir &dir, const std::string &arguments) {
+    const Result r = run(render_tool + arguments + " --size 9x7 --pixel 1 -o " + dir / "c.tif");
+    REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+    return drr::io::read_tiff_image(dir / "c.tif").pixels[3 * 9 + 4];
+}
+
+TEST_CASE("drr-render --calibration: a box of one HU gives the curve's mu there times its thickness") {
+    Workdir dir;
+    // A block of voxels 8..23 of 2 mm (32 mm) at `hu` in air, crossed by the central ray.
+    write_text(dir / "curve.csv",
+               "# water and bone of our 120 kV beam\nHU, mu_per_mm\n-1000, 0\n0, 0.0195\n1000;0.0305\n"
+               "3000\t0.058\n");
+    for (int hu : {-500, 0, 600, 2000}) {
+        CAPTURE(hu);
+        const std::string ct = dir / "box.mha";
+        REQUIRE(run(phantom_tool +
+                    " --kind box --dims 32,32,32 --spacing 2,2,2 --box-lo 8,8,8 --box-hi 23,23,23 "
+                    "--value " +
+                    std::to_string(hu) + " --background -1000 -o " + ct)
+                    .exit_code == 0);
+        const double mu = hu < 0       ? 0.0195 * (hu + 1000) / 1000.0
+                          : hu <= 1000 ? 0.0195 + (0.0305 - 0.0195) * hu / 1000.0
+                                       : 0.0305 + (0.058 - 0.0305) * (hu - 1000) / 2000.0;
+        CHECK(double(central_pixel(dir, " --ct " + ct + " --calibration " + dir / "curve.csv")) ==
+              doctest::Approx(32.0 * mu).epsilon(1e-6));
+        // The linear formula, for comparison: mu_water (1 + HU / 1000).
+        CHECK(double(central_pixel(dir, " --ct " + ct)) ==
+              doctest::Approx(32.0 * 0.02 * (1 + hu / 1000.0)).epsilon(1e-6));
+        // The same curve in a scene file.
+        write_text(dir / "scene.json", R"({"ct": {"file": "box.mha", "calibration": [[-1000, 0], [0, 0.0195],
+                   [1000, 0.0305], [3000, 0.058]]}, "views": [{"gantry_deg": 0, "sad_mm": 1000, "sid_mm": 1500,
+                   "cols": 9, "rows": 7, "pixel_mm": 1}]})");
+        const Result r = run(render_tool + " --scene " + dir / "scene.json" + " -o " + dir / "s.tif");
+        REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+        CHECK(double(drr::io::read_tiff_image(dir / "s.tif").pixels[3 * 9 + 4]) ==
+              doctest::Approx(32.0 * mu).epsilon(1e-6));
+    }
+}
+
+TEST_CASE("Calibration curves that are no curve are refused, naming the file, line or point") {
+    Workdir dir;
+    REQUIRE(run(phantom_tool +
+                " --kind box --dims 8,8,8 --spacing 2,2,2 --box-lo 2,2,2 --box-hi 5,5,5 --value 0 "
+                "--background -1000 -o " +
+                dir / "box.mha")
+                .exit_code == 0);
+    const auto refused = [&](const std::string &csv, const std::string &extra, const std::string &words) {
+        write_text(dir / "bad.csv", csv);
+        const Result r = run(render_tool + " --ct " + dir / "box.mha" + " --calibration " + dir / "bad.csv" + extra +
+                             " --size 4x4 -o " + dir / "x.tif");
+        CHECK_MESSAGE(r.exit_code != 0, csv);
+        CHECK_MESSAGE(r.output.find(words) != std::string::npos, r.output);
+    };
+    refused("-1000,0\n500,0.02\n100,0.03\n", "", "point 3 (HU 100, mu 0.03 per mm): HU must increase");
+    refused("-1000,0\n0,-0.02\n", "", "point 2 (HU 0, mu -0.02 per mm): an attenuation is not negative");
+    refused("-1000,0\n0,nan\n", "", "point 2 (HU 0, mu nan per mm): not finite");
+    refused("-1000,0\n0,200\n", "", "above 100");
+    refused("0,0.02\n", "", "has 2 to 64 points, this one 1");
+    refused("-1000,0\n0,0.02,7\n", "", "line 2 is not two numbers (HU, mu per mm)");
+    refused("-1000,0\nwater,0.02\n", "", "line 2 is not two numbers");
+    refused("# nothing\n", "", "holds no point of a calibration curve");
+    refused("-1000,0\n0,0.02\n", " --units mu", "a calibration curve maps HU: it needs units hu");
+    refused("-1000,0\n0,0.02\n", " --mu-water 0.019", "replaces the linear formula: leave mu of water at 0");
+    write_text(dir / "scene.json", R"({"ct": {"file": "box.mha", "calibration": [[0, 0.02], [-1000, 0]]}})");
+    const Result r = run(render_tool + " --scene " + dir / "scene.json" + " -o " + dir / "x.tif");
+    CHECK(r.exit_code != 0);
+    CHECK_MESSAGE(
+        r.output.find(".ct.calibration: point 2 (HU -1000, mu 0 per mm): HU must increase") != std::string::npos,
+        r.output);
+}
+
+}  // namespace
