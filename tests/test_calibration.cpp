@@ -102,11 +102,8 @@ TEST_CASE("Calibration: an int16 CT with a curve renders as the float CT of the 
         const float peak = *std::max_element(b.begin(), b.end());
         CHECK(peak > 0.2f);
         CHECK(std::memcmp(a.data(), c.data(), a.size() * sizeof(float)) == 0);  // any thread count
-        if (method == DRR_METHOD_SIDDON) {
-            CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);  // the same sums
-        } else {
-            for (std::size_t p = 0; p < a.size(); ++p) REQUIRE(std::abs(a[p] - b[p]) <= 1e-5f * peak);
-        }
+        // The same samples of the same mu, summed alike: the same bits.
+        CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
         // Without the curve the same voxels follow the linear formula: another image.
         const std::vector<float> linear =
             render(one.ctx, describe_volume(n, 2.0, DRR_VOXEL_I16_HU, hu.data()), method, 35.0, 40, pose);

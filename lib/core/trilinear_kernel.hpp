@@ -7,6 +7,7 @@
 #include <cstring>
 #include <utility>
 
+#include "calibration.hpp"
 #include "raycast.hpp"
 #include "trilinear_packet.hpp"
 #include "trilinear_ray.hpp"
@@ -184,6 +185,31 @@ DRR_INLINE vf value_at(const float *voxels, const GridConstants &g, const Stenci
     const vf x10 = lerp(gather(p10, s.offset, lane_indices{}), gather(p10 + 1, s.offset, lane_indices{}), s.wx);
     const vf x01 = lerp(gather(p01, s.offset, lane_indices{}), gather(p01 + 1, s.offset, lane_indices{}), s.wx);
     const vf x11 = lerp(gather(p11, s.offset, lane_indices{}), gather(p11 + 1, s.offset, lane_indices{}), s.wx);
+    return lerp(lerp(x00, x10, s.wy), lerp(x01, x11, s.wy), s.wz);
+}
+
+// The curve's mu of the voxels at base + offset[l] (their HU through the table).
+template <std::size_t... L>
+DRR_INLINE vf gather_mu(const CalibratedHu *base, const float *mu_of_hu, const std::uint32_t *offset,
+                        std::index_sequence<L...>) {
+    return vf{mu_of_hu[int(base[offset[L]].hu) + calibration_table_offset]...};
+}
+
+// Through a calibration curve: each corner's mu from the table, then the float voxels' lerps, so
+// that a calibrated CT gives the bits of the float CT holding the table's mu.
+DRR_INLINE vf value_at(const CalibratedHu *voxels, const GridConstants &g, const Stencil &s) {
+    const CalibratedHu *p10 = voxels + g.up_y;
+    const CalibratedHu *p01 = voxels + g.up_z;
+    const CalibratedHu *p11 = p10 + g.up_z;
+    const float *t = g.mu_of_hu;
+    const vf x00 =
+        lerp(gather_mu(voxels, t, s.offset, lane_indices{}), gather_mu(voxels + 1, t, s.offset, lane_indices{}), s.wx);
+    const vf x10 =
+        lerp(gather_mu(p10, t, s.offset, lane_indices{}), gather_mu(p10 + 1, t, s.offset, lane_indices{}), s.wx);
+    const vf x01 =
+        lerp(gather_mu(p01, t, s.offset, lane_indices{}), gather_mu(p01 + 1, t, s.offset, lane_indices{}), s.wx);
+    const vf x11 =
+        lerp(gather_mu(p11, t, s.offset, lane_indices{}), gather_mu(p11 + 1, t, s.offset, lane_indices{}), s.wx);
     return lerp(lerp(x00, x10, s.wy), lerp(x01, x11, s.wy), s.wz);
 }
 
@@ -555,7 +581,9 @@ void integrate_lanes(const TrilinearFan &fan, const double (*targets)[3], int co
 void integrate(const TrilinearFan &fan, const double (*targets)[3], int count, double *integrals) {
     for (int r = 0; r < count; r += lanes) {
         const int n = count - r < lanes ? count - r : lanes;
-        if (fan.grid->voxel_type == VoxelType::i16_hu)
+        if (fan.constants.mu_of_hu != nullptr)
+            integrate_lanes<CalibratedHu>(fan, targets + r, n, integrals + r);
+        else if (fan.grid->voxel_type == VoxelType::i16_hu)
             integrate_lanes<std::int16_t>(fan, targets + r, n, integrals + r);
         else
             integrate_lanes<float>(fan, targets + r, n, integrals + r);

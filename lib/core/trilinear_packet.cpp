@@ -28,8 +28,6 @@ constexpr double max_steps = 4194304.0;  // 2^22: sample indices stay exact in f
 
 bool trilinear_packet_supported(const VoxelGrid &grid, double step_mm) {
     if (!(step_mm > 0.0) || grid.dims[0] < 2) return false;
-    // Packets interpolate max(HU, -1000) in integers: the linear formula only, not a curve.
-    if (grid.mu_of_hu != nullptr) return false;
     // Offsets: 32-bit, and exact in float within a slice.
     const double voxels = double(grid.dims[0]) * double(grid.dims[1]) * double(grid.dims[2]);
     if (voxels > 2147483647.0 || double(grid.dims[0]) * double(grid.dims[1]) > 16777216.0) return false;
@@ -50,6 +48,7 @@ TrilinearFan prepare_trilinear_fan(const VoxelGrid &grid, const IndexBox &clip, 
     fan.packets = !clip.empty() && trilinear_packet_supported(grid, step_mm);
     fan.wide = fan.packets && trilinear_detail::avx2_kernel_available();
     GridConstants &g = fan.constants;
+    g.mu_of_hu = grid.voxel_type == VoxelType::i16_hu ? grid.mu_of_hu : nullptr;
     for (int a = 0; a < 3; ++a) {
         g.top[a] = float(grid.dims[a] - 1);
         g.last_cell[a] = float(grid.dims[a] > 1 ? grid.dims[a] - 2 : 0);

@@ -22,7 +22,15 @@ inline constexpr int trilinear_packet_rays = 8;
 namespace trilinear_detail {
 
 // The grid as the packet kernel reads it.
+// An int16 HU voxel read through a calibration curve's table (VoxelGrid::mu_of_hu): the kernel's
+// third voxel type, laid out as the int16 it is.
+struct CalibratedHu {
+    std::int16_t hu;
+};
+static_assert(sizeof(CalibratedHu) == sizeof(std::int16_t), "read in place of the int16 voxels");
+
 struct GridConstants {
+    const float *mu_of_hu;  // CalibratedHu voxels: mu of every HU (calibration.hpp); else nullptr
     float top[3];        // n - 1: the outermost voxel centre
     float last_cell[3];  // max(n - 2, 0): lower corner of the outermost stencil
     float stride_y, stride_z;
