@@ -11,6 +11,7 @@ set(drr_core_sources
   core/planner.cpp
   core/render.cpp
   core/threads.cpp
+  core/view_output.cpp
   core/volume.cpp)
 set(drr_feature_sources_SIDDON core/siddon.cpp core/siddon_image.cpp core/siddon_packet.cpp)
 set(drr_feature_sources_TRILINEAR core/trilinear.cpp core/trilinear_avx2.cpp core/trilinear_packet.cpp)

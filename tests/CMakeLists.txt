@@ -33,7 +33,7 @@ endif()
 if(core_tests)
   drr_add_test(test_core SOURCES ${core_tests} LIBS drr_core)
 endif()
-drr_add_test(test_api SOURCES test_api.cpp test_calibration.cpp test_direction.cpp test_errors.cpp test_features.cpp test_register.cpp test_slab_format.cpp
+drr_add_test(test_api SOURCES test_api.cpp test_calibration.cpp test_direction.cpp test_errors.cpp test_view_output.cpp test_features.cpp test_register.cpp test_slab_format.cpp
   test_slab_render.cpp test_stiff_render.cpp LIBS drr::drr)
 # What test_features.cpp expects drr_compiled_features() to say: this build's DRR_WITH_* options.
 set(expected_features 0)

@@ -132,6 +132,15 @@ TEST_CASE("After init, no call allocates: set volume, set view, render, errors" 
     calibrated.calibration_points = 3;
     const double turned[9] = {0, 1, 0, 0, 0, 1, 1, 0, 0};
     std::copy(turned, turned + 9, calibrated.direction);
+    // A beam-hardening polynomial and an intensity on one view.
+    drr_view_output output;
+    std::memset(&output, 0, sizeof output);
+    output.mapping = DRR_MAPPING_POLYNOMIAL;
+    output.count = 2;
+    output.coefficients[0] = 0.97;
+    output.coefficients[1] = -0.02;
+    output.intensity = 1;
+    output.intensity_scale = 1000.0;
     for (int threads : {1, 2, 4}) {
         drr_config cfg = make_config(threads, 3, 64, 48, ray_cast_features());
         cfg.calibration = 1;
@@ -162,6 +171,7 @@ TEST_CASE("After init, no call allocates: set volume, set view, render, errors" 
             CHECK(drr_render(ctx, 0, method, &pose, image.data(), 3) == DRR_ERR_MEMORY);
             CHECK(drr_set_view(ctx, 5, &views[0]) == DRR_ERR_CAPACITY);
             CHECK(drr_set_volume(ctx, &calibrated, origin_point()) == DRR_OK);
+            CHECK(drr_set_view_output(ctx, 1, &output) == DRR_OK);
             for (int32_t m : methods) CHECK(drr_render(ctx, 1, m, &pose, image.data(), image.size()) == DRR_OK);
             (void)drr_status_string(DRR_ERR_RANGE);
             (void)drr_context_size(&cfg);

@@ -11,6 +11,7 @@
 #include "core/firmness.hpp"
 #include "core/geometry.hpp"
 #include "core/types.hpp"
+#include "core/view_output.hpp"
 
 namespace {
 
@@ -67,6 +68,10 @@ static_assert(sizeof(drr_calibration_point) == sizeof(drr::CalibrationPoint) &&
                   offsetof(drr_calibration_point, mu_per_mm) == offsetof(drr::CalibrationPoint, mu_per_mm) &&
                   DRR_MAX_CALIBRATION_POINTS == drr::max_calibration_points,
               "calibration points are read in place");
+static_assert(DRR_MAX_OUTPUT_TERMS == drr::max_output_terms && DRR_MAPPING_NONE == int(drr::Mapping::none) &&
+                  DRR_MAPPING_POLYNOMIAL == int(drr::Mapping::polynomial) &&
+                  DRR_MAPPING_TABLE == int(drr::Mapping::table),
+              "view outputs must agree");
 
 static_assert(DRR_DEFAULT_MU_WATER_PER_MM == drr::default_mu_water_per_mm &&
                   DRR_DEFAULT_AIR_THRESHOLD_HU == drr::default_air_threshold_hu,
@@ -252,6 +257,23 @@ drr_status drr_set_view(drr_context *ctx, int32_t index, const drr_view *view) {
     if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
     if (view == nullptr) return DRR_ERR_ARGUMENT;
     return to_c(core(ctx)->set_view(index, copy_view<drr::ViewDesc>(*view)));
+}
+
+drr_status drr_set_view_output(drr_context *ctx, int32_t index, const drr_view_output *output) {
+    if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
+    if (output == nullptr) return DRR_ERR_ARGUMENT;
+    if (output->intensity != 0 && output->intensity != 1) return DRR_ERR_ARGUMENT;
+    drr::ViewOutput o;
+    o.mapping = drr::Mapping(output->mapping);
+    o.count = output->count;
+    for (int k = 0; k < DRR_MAX_OUTPUT_TERMS; ++k) {
+        o.coefficients[k] = output->coefficients[k];
+        o.table_p[k] = output->table_p[k];
+        o.table_value[k] = output->table_value[k];
+    }
+    o.intensity = output->intensity == 1;
+    o.intensity_scale = output->intensity_scale;
+    return to_c(core(ctx)->set_view_output(index, o));
 }
 
 drr_status drr_view_from_gantry(double sad_mm, double sid_mm, double gantry_deg, int32_t cols, int32_t rows,

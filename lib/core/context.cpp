@@ -35,6 +35,7 @@ Status Context::init(void *memory, std::size_t bytes, const Config &config, Cont
     context->config_ = config;
     context->layout_ = layout;
     context->magic_ = magic_value;
+    for (int view = 0; view < config.max_views; ++view) ::new (context->outputs() + view) ViewOutput;
     if (context->has_lightfield())
         for (int view = 0; view < config.max_views; ++view) ::new (context->slabs() + view) SlabSlot;
     *out = context;
@@ -119,6 +120,15 @@ Status Context::set_view(int index, const ViewDesc &view) {
     return Status::ok;
 }
 
+Status Context::set_view_output(int index, const ViewOutput &output) {
+    if (index < 0) return Status::argument;
+    if (index >= config_.max_views) return Status::capacity;
+    const Status status = check_view_output(output);
+    if (status != Status::ok) return status;
+    outputs()[index] = output;
+    return Status::ok;
+}
+
 Status Context::check_method(Method method) const {
     if (method != Method::siddon && method != Method::trilinear && method != Method::lightfield)
         return Status::argument;
@@ -152,6 +162,7 @@ Status Context::draw(int view, const ViewDesc &imager, Method method, const Pose
     job.method = method;
     job.trilinear_step_mm = trilinear_step_mm_;
     job.fan = ray_fan_in_ct(imager, pose, isocenter());
+    if (!outputs()[view].is_identity()) job.output = &outputs()[view];
     Slab slab;
     if (method == Method::lightfield) {
         if constexpr (!with_lightfield) {

@@ -10,6 +10,7 @@
 #include "slab_header.hpp"
 #include "status.hpp"
 #include "types.hpp"
+#include "view_output.hpp"
 #include "volume.hpp"
 
 namespace drr {
@@ -35,6 +36,7 @@ public:
 
     Status set_volume(const VolumeDesc &volume, const double isocenter_ct_mm[3]);
     Status set_view(int index, const ViewDesc &view);
+    Status set_view_output(int index, const ViewOutput &output);
     Status render(int view, Method method, const Pose &pose, float *image, std::size_t image_len);
 
     // Registration (context_register.cpp); see drr.h, drr_register().
@@ -65,6 +67,7 @@ private:
         return reinterpret_cast<const ViewDesc *>(reinterpret_cast<const char *>(this) + layout_.views);
     }
     bool view_is_set(int index) const { return (views_set_ >> index) & 1u; }
+    ViewOutput *outputs() { return at<ViewOutput>(layout_.outputs); }
     SlabSlot *slabs() { return reinterpret_cast<SlabSlot *>(reinterpret_cast<char *>(this) + layout_.slabs); }
     const SlabSlot *slabs() const {
         return reinterpret_cast<const SlabSlot *>(reinterpret_cast<const char *>(this) + layout_.slabs);

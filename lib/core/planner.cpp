@@ -7,6 +7,7 @@
 #include "context.hpp"
 #include "features.hpp"
 #include "similarity.hpp"
+#include "view_output.hpp"
 
 namespace drr {
 namespace {
@@ -45,6 +46,8 @@ Status plan_layout(const Config &config, Layout *out) {
     Layout layout;
     layout.views = align_up(sizeof(Context));
     layout.total = layout.views + align_up(std::size_t(config.max_views) * sizeof(ViewDesc));
+    layout.outputs = layout.total;
+    layout.total += align_up(std::size_t(config.max_views) * sizeof(ViewOutput));
     if ((config.features & feature_lightfield) != 0) {
         layout.slabs = layout.total;
         layout.total += align_up(std::size_t(config.max_views) * sizeof(SlabSlot));

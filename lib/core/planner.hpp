@@ -11,6 +11,7 @@ namespace drr {
 // Byte offsets from the start of the context memory, each a multiple of context_alignment.
 struct Layout {
     std::size_t views = 0;  // max_views ViewDesc
+    std::size_t outputs = 0;  // max_views ViewOutput
     std::size_t slabs = 0;  // light field: max_views SlabSlot (0 without)
     std::size_t slab_buffers = 0;        // light field with loaded slabs: max_views buffers
     std::size_t slab_buffer_stride = 0;  // bytes from one view's buffer to the next

@@ -37,6 +37,7 @@ void render_tile(const ImagePlan &plan, int tile, int tiles_across, float *image
             if constexpr (with_siddon)
                 siddon_image_row(*plan.job->grid, plan.job->clip, fan, plan.siddon_read, b, a0, a1, row);
         }
+        if (plan.job->output != nullptr) apply_view_output(*plan.job->output, row, a0, a1);
     }
 }
 

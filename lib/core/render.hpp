@@ -3,6 +3,7 @@
 #include "geometry.hpp"
 #include "lightfield.hpp"
 #include "raycast.hpp"
+#include "view_output.hpp"
 
 namespace drr {
 
@@ -14,6 +15,7 @@ struct RenderJob {
     const Slab *slab = nullptr;  // Method::lightfield: the slab and this image in it, planned
     LightfieldImage lightfield;  // by plan_lightfield_image() (which checks coverage)
     RayFan fan;                  // in the CT frame
+    const ViewOutput *output = nullptr;  // applied to every pixel (a beam-hardening mapping, ...); nullptr: none
 };
 
 // Square tiles of the image, dealt round-robin to the threads (OpenMP static schedule, chunk 1):

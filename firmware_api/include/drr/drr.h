@@ -296,6 +296,42 @@ DRR_NODISCARD drr_status drr_set_volume(drr_context *ctx, const drr_volume *volu
  */
 DRR_NODISCARD drr_status drr_set_view(drr_context *ctx, int32_t index, const drr_view *view);
 
+/* Most terms of a view output's polynomial, and most points of its table. */
+#define DRR_MAX_OUTPUT_TERMS 16
+/* drr_view_output.mapping: what a pixel's line integral p becomes before it is written. */
+#define DRR_MAPPING_NONE 0       /* p as it is */
+#define DRR_MAPPING_POLYNOMIAL 1 /* c[0] p + c[1] p^2 + ... + c[count-1] p^count (no constant term) */
+#define DRR_MAPPING_TABLE 2      /* linear between the table's points, the end segments continued */
+
+/* What a view's pixels hold: the line integral, mapped (a beam-hardening correction, so that a DRR
+ * can match a radiograph taken with a polychromatic beam: the mapping a clinic measures with a
+ * step wedge, from the line integral of the CT's mu to the log signal of its detector), and
+ * optionally as an intensity, scale * exp(-value), as a detector counts. Applied to every pixel
+ * after ray casting or light-field interpolation, and to the DRRs of a registration; not to slab
+ * samples, which stay line integrals. All zero (the default) = the line integral as it is. The
+ * mapped value is clamped to +-DRR_MAX_LINE_INTEGRAL, so every pixel stays finite. */
+typedef struct drr_view_output {
+    int32_t mapping;                           /* in: DRR_MAPPING_* */
+    int32_t count;                             /* in: polynomial: terms, 1..DRR_MAX_OUTPUT_TERMS; table: points,
+                                                  2..DRR_MAX_OUTPUT_TERMS; none: 0 */
+    double coefficients[DRR_MAX_OUTPUT_TERMS]; /* in: polynomial: c[0..count-1], finite, |c| <= 1e6 */
+    double table_p[DRR_MAX_OUTPUT_TERMS];      /* in: table: line integrals, finite, >= 0, strictly increasing */
+    double table_value[DRR_MAX_OUTPUT_TERMS];  /* in: table: the mapped value at each, finite, |v| <= 1e9 */
+    int32_t intensity;                         /* in: 0 = pixels hold the mapped line integral; 1 = the intensity
+                                                  intensity_scale * exp(-mapped) */
+    double intensity_scale;                    /* in: with intensity 1: the unattenuated pixel's value, finite and > 0
+                                                  (0 = 1); else 0 */
+} drr_view_output;
+
+/*
+ * Sets what view `index`'s pixels hold (drr_view_output); it lasts until set again, whatever view
+ * is set at the index. Errors: DRR_ERR_ARGUMENT (NULL, an unknown mapping or intensity flag, a
+ * count out of range, a table not increasing or below 0, a coefficient or value beyond its
+ * bound, a negative scale, a scale without intensity), DRR_ERR_NOT_FINITE (a NaN or infinity),
+ * DRR_ERR_CAPACITY (index >= max_views); nothing changes then.
+ */
+DRR_NODISCARD drr_status drr_set_view_output(drr_context *ctx, int32_t index, const drr_view_output *output);
+
 /*
  * Fills a view from the gantry shorthand: source SAD * (sin g, 0, cos g), detector centre
  * -(SID - SAD) * (sin g, 0, cos g), u = (cos g, 0, -sin g), v = (0, -1, 0), square pixels.

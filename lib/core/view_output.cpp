@@ -1,0 +1,45 @@
+#include "view_output.hpp"
+
+#include <algorithm>
+
+namespace drr {
+
+Status check_view_output(const ViewOutput &o) {
+    if (o.mapping != Mapping::none && o.mapping != Mapping::polynomial && o.mapping != Mapping::table)
+        return Status::argument;
+    const int min_count = o.mapping == Mapping::none ? 0 : o.mapping == Mapping::polynomial ? 1 : 2;
+    const int max_count = o.mapping == Mapping::none ? 0 : max_output_terms;
+    if (o.count < min_count || o.count > max_count) return Status::argument;
+    for (int k = 0; k < o.count; ++k) {
+        const bool polynomial = o.mapping == Mapping::polynomial;
+        const double a = polynomial ? o.coefficients[k] : o.table_p[k];
+        const double b = polynomial ? 0.0 : o.table_value[k];
+        if (!std::isfinite(a) || !std::isfinite(b)) return Status::not_finite;
+        if (polynomial && std::abs(a) > max_output_coefficient) return Status::argument;
+        if (!polynomial && (a < 0.0 || (k > 0 && !(a > o.table_p[k - 1])) || std::abs(b) > max_line_integral))
+            return Status::argument;
+    }
+    if (!std::isfinite(o.intensity_scale)) return Status::not_finite;
+    if (o.intensity_scale < 0.0 || (!o.intensity && o.intensity_scale != 0.0)) return Status::argument;
+    return Status::ok;
+}
+
+double mapped_line_integral(const ViewOutput &o, double p) {
+    double mapped = p;
+    if (o.mapping == Mapping::polynomial) {
+        // Horner, highest term first: c[0] p + ... + c[n-1] p^n = p (c[0] + p (c[1] + ...)).
+        double inner = 0.0;
+        for (int k = o.count - 1; k >= 0; --k) inner = o.coefficients[k] + p * inner;
+        mapped = p * inner;
+    } else if (o.mapping == Mapping::table) {
+        // The segment holding p; beyond the ends, the end segments continued.
+        int k = 1;
+        while (k < o.count - 1 && p > o.table_p[k]) ++k;
+        const double t = (p - o.table_p[k - 1]) / (o.table_p[k] - o.table_p[k - 1]);
+        mapped = o.table_value[k - 1] + t * (o.table_value[k] - o.table_value[k - 1]);
+    }
+    // Bounded, so that every pixel is finite (also NaN-free: p itself is finite).
+    return std::min(std::max(mapped, -max_line_integral), max_line_integral);
+}
+
+}  // namespace drr

@@ -1,0 +1,50 @@
+#pragma once
+// What a view's pixels hold (drr_view_output): the line integral, mapped by a beam-hardening
+// correction (polynomial or table), optionally as an intensity scale * exp(-value). Applied to
+// each pixel after it is rendered, by the thread that rendered it.
+#include <cmath>
+#include <cstdint>
+
+#include "status.hpp"
+#include "types.hpp"
+
+namespace drr {
+
+inline constexpr int max_output_terms = 16;  // drr.h: DRR_MAX_OUTPUT_TERMS
+inline constexpr double max_output_coefficient = 1e6;
+
+enum class Mapping : std::int32_t { none = 0, polynomial = 1, table = 2 };
+
+struct ViewOutput {
+    Mapping mapping = Mapping::none;
+    int count = 0;
+    double coefficients[max_output_terms] = {};
+    double table_p[max_output_terms] = {};
+    double table_value[max_output_terms] = {};
+    bool intensity = false;
+    double intensity_scale = 0.0;  // 0: 1
+
+    // True when every pixel is written as rendered.
+    bool is_identity() const { return mapping == Mapping::none && !intensity; }
+};
+
+// Status::ok for an output as drr.h describes it; else argument or not_finite.
+Status check_view_output(const ViewOutput &output);
+
+// The mapped value of line integral p: clamped to +-max_line_integral.
+double mapped_line_integral(const ViewOutput &output, double p);
+
+// What a pixel of line integral p holds under `output`.
+inline float output_pixel(const ViewOutput &output, float p) {
+    const double mapped = mapped_line_integral(output, double(p));
+    if (!output.intensity) return float(mapped);
+    const double scale = output.intensity_scale > 0.0 ? output.intensity_scale : 1.0;
+    return float(scale * std::exp(-mapped));
+}
+
+// Applies `output` to pixels a0..a1-1 of `row`.
+inline void apply_view_output(const ViewOutput &output, float *row, int a0, int a1) {
+    for (int a = a0; a < a1; ++a) row[a] = output_pixel(output, row[a]);
+}
+
+}  // namespace drr
