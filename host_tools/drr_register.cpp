@@ -68,7 +68,7 @@ int run(const Options &o) {
         }
     Session session(register_config(scene, method, slab_bytes));
     session.set_volume(ct.volume, iso.data());
-    for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
+    set_scene_views(session, scene);
     std::vector<SlabBlob> slabs;
     for (int v = 0; v < int(slab_paths.size()); ++v)
         slabs.push_back(attach_slab_file(session, scene.slab.loaded, v, slab_paths[std::size_t(v)]));

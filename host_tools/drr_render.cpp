@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <thread>
 #include <vector>
@@ -38,6 +39,8 @@ struct Options {
     std::string units = "hu";
     std::string patient_setup;
     std::string calibration;
+    std::string bh_polynomial;
+    double intensity = 0.0;
     double mu_water = 0.0;
     double air_threshold = 0.0;
     std::string output;
@@ -69,6 +72,22 @@ drr::tools::Scene scene_of(const Options &o, bool threads_given) {
     drr_view view;
     check(drr_view_from_gantry(o.sad, o.sid, o.gantry, size[0], size[1], o.pixel, &view), "drr_view_from_gantry");
     scene.views = {view};
+    drr_view_output output;
+    std::memset(&output, 0, sizeof output);
+    if (!o.bh_polynomial.empty()) {
+        const std::vector<double> c = parse_number_list(o.bh_polynomial, "--bh-polynomial");
+        if (c.empty() || c.size() > DRR_MAX_OUTPUT_TERMS)
+            throw std::invalid_argument("--bh-polynomial takes 1.." + std::to_string(DRR_MAX_OUTPUT_TERMS) +
+                                        " coefficients");
+        output.mapping = DRR_MAPPING_POLYNOMIAL;
+        output.count = int32_t(c.size());
+        std::copy(c.begin(), c.end(), output.coefficients);
+    }
+    if (o.intensity > 0.0) {
+        output.intensity = 1;
+        output.intensity_scale = o.intensity;
+    }
+    scene.outputs = {output};
     scene.threads = o.threads;
     scene.trilinear_step_mm = o.step;
     return scene;
@@ -95,7 +114,7 @@ int run(const Options &o, bool threads_given) {
         slab_bytes = read_slab_header_file(slab_path).payload_bytes + DRR_SLAB_HEADER_BYTES;
     Session session(scene_config(scene, slab_bytes));
     session.set_volume(ct.volume, iso.data());
-    for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
+    set_scene_views(session, scene);
     SlabBlob slab{0};
     if (method == DRR_METHOD_LIGHTFIELD) slab = attach_slab_file(session, scene.slab.loaded, o.view, slab_path);
 
@@ -110,7 +129,7 @@ int run(const Options &o, bool threads_given) {
     if (!o.preview.empty()) drr::io::write_preview(o.preview, image.data(), size[0], size[1]);
 
     const float peak = *std::max_element(image.begin(), image.end());
-    std::printf("%s: %s, view %d %dx%d, %d thread%s: %.2f ms per DRR (median of %d), max line integral %.3f\n",
+    std::printf("%s: %s, view %d %dx%d, %d thread%s: %.2f ms per DRR (median of %d), largest pixel %.3f\n",
                 ct.description.c_str(), method_name(method), o.view, size[0], size[1], scene.threads,
                 scene.threads == 1 ? "" : "s", median(ms), o.repeat, double(peak));
     std::printf("wrote %s%s%s\n", o.output.c_str(), o.preview.empty() ? "" : " and ", o.preview.c_str());
@@ -163,6 +182,12 @@ int main(int argc, char **argv) {
             ->capture_default_str());
     scene_options.push_back(
         app.add_option("--mu-water", o.mu_water, "mu of water per mm for HU (0: 0.02)")->capture_default_str());
+    scene_options.push_back(app.add_option("--bh-polynomial", o.bh_polynomial,
+                                           "c1,c2,...: beam-hardening mapping of the line integral p, "
+                                           "c1 p + c2 p^2 + ... (the view's output)"));
+    scene_options.push_back(
+        app.add_option("--intensity", o.intensity, "write intensities SCALE * exp(-value) instead of line integrals")
+            ->check(CLI::PositiveNumber));
     scene_options.push_back(app.add_option("--calibration", o.calibration,
                                            "CSV of the HU-to-mu curve (HU, mu per mm per line), replacing the "
                                            "linear formula of --mu-water")

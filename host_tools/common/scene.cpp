@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -116,9 +117,66 @@ void check_explicit_view(const drr_view &view, const std::string &where) {
              format("on the detector plane (%.9g mm from it, must be more than %g mm)", distance, least));
 }
 
+// A view's "output" (drr_view_output): {"polynomial": [c1, ...]} or {"table": [[p, value], ...]},
+// with "intensity_scale" for the intensity scale * exp(-value). Checked by drr.h's rules here, so
+// that a mistake is named by its key.
+drr_view_output read_output(const json &j, const std::string &where) {
+    only_keys(j, {"polynomial", "table", "intensity_scale"}, where);
+    drr_view_output o;
+    std::memset(&o, 0, sizeof o);
+    if (j.contains("polynomial") && j.contains("table")) fail(where, "give a polynomial or a table, not both");
+    const auto count_of = [&where](const json &a, const std::string &key, std::size_t least) {
+        if (!a.is_array() || a.size() < least || a.size() > DRR_MAX_OUTPUT_TERMS)
+            fail(where + "." + key, "must be an array of " + std::to_string(least) + ".." +
+                                        std::to_string(DRR_MAX_OUTPUT_TERMS) + " entries");
+        return int32_t(a.size());
+    };
+    if (j.contains("polynomial")) {
+        o.mapping = DRR_MAPPING_POLYNOMIAL;
+        o.count = count_of(j["polynomial"], "polynomial", 1);
+        for (int32_t k = 0; k < o.count; ++k) {
+            const std::string key = where + ".polynomial[" + std::to_string(k) + "]";
+            o.coefficients[k] = number(j["polynomial"][std::size_t(k)], key);
+            if (std::abs(o.coefficients[k]) > 1e6) fail(key, "must be within +-1e6");
+        }
+    }
+    if (j.contains("table")) {
+        o.mapping = DRR_MAPPING_TABLE;
+        o.count = count_of(j["table"], "table", 2);
+        for (int32_t k = 0; k < o.count; ++k) {
+            const std::string key = where + ".table[" + std::to_string(k) + "]";
+            const std::array<double, 2> point = numbers<2>(j["table"][std::size_t(k)], key);
+            if (point[0] < 0.0 || (k > 0 && !(point[0] > o.table_p[k - 1])))
+                fail(key, "line integrals must be >= 0 and increase from point to point");
+            if (std::abs(point[1]) > DRR_MAX_LINE_INTEGRAL) fail(key, "the value must be within +-1e9");
+            o.table_p[k] = point[0];
+            o.table_value[k] = point[1];
+        }
+    }
+    if (j.contains("intensity_scale")) {
+        o.intensity = 1;
+        o.intensity_scale = number(j["intensity_scale"], where + ".intensity_scale");
+        if (!(o.intensity_scale > 0.0)) fail(where + ".intensity_scale", "must be positive");
+    }
+    return o;
+}
+
+json output_json(const drr_view_output &o) {
+    json j = json::object();
+    if (o.mapping == DRR_MAPPING_POLYNOMIAL)
+        j["polynomial"] = std::vector<double>(o.coefficients, o.coefficients + o.count);
+    if (o.mapping == DRR_MAPPING_TABLE) {
+        json table = json::array();
+        for (int32_t k = 0; k < o.count; ++k) table.push_back({o.table_p[k], o.table_value[k]});
+        j["table"] = table;
+    }
+    if (o.intensity) j["intensity_scale"] = o.intensity_scale > 0.0 ? o.intensity_scale : 1.0;
+    return j;
+}
+
 drr_view read_view(const json &j, const std::string &where) {
     if (j.contains("gantry_deg")) {
-        only_keys(j, {"gantry_deg", "sad_mm", "sid_mm", "cols", "rows", "pixel_mm"}, where);
+        only_keys(j, {"gantry_deg", "sad_mm", "sid_mm", "cols", "rows", "pixel_mm", "output"}, where);
         for (const char *key : {"sad_mm", "sid_mm", "cols", "rows", "pixel_mm"})
             if (!j.contains(key)) fail(where, std::string("a gantry view needs '") + key + "'");
         drr_view view;
@@ -129,7 +187,8 @@ drr_view read_view(const json &j, const std::string &where) {
         if (status != DRR_OK) fail(where, drr_status_string(status));
         return view;
     }
-    only_keys(j, {"source_mm", "detector_center_mm", "detector_u", "detector_v", "pixel_mm", "cols", "rows"}, where);
+    only_keys(j, {"source_mm", "detector_center_mm", "detector_u", "detector_v", "pixel_mm", "cols", "rows", "output"},
+              where);
     for (const char *key : {"source_mm", "detector_center_mm", "detector_u", "detector_v", "pixel_mm", "cols", "rows"})
         if (!j.contains(key)) fail(where, std::string("an explicit view needs '") + key + "' (or use gantry_deg)");
     drr_view view{};
@@ -272,8 +331,15 @@ Scene scene_from_json(const json &j, const std::string &where) {
         if (!views.is_array() || views.empty() || views.size() > DRR_MAX_VIEWS)
             fail(where + ".views", "must be an array of 1.." + std::to_string(DRR_MAX_VIEWS) + " views");
         scene.views.clear();
-        for (std::size_t k = 0; k < views.size(); ++k)
-            scene.views.push_back(read_view(views[k], where + ".views[" + std::to_string(k) + "]"));
+        scene.outputs.clear();
+        for (std::size_t k = 0; k < views.size(); ++k) {
+            const std::string key = where + ".views[" + std::to_string(k) + "]";
+            scene.views.push_back(read_view(views[k], key));
+            drr_view_output none;
+            std::memset(&none, 0, sizeof none);
+            scene.outputs.push_back(views[k].contains("output") ? read_output(views[k]["output"], key + ".output")
+                                                                : none);
+        }
     }
     if (j.contains("search_space")) scene.search = read_search(j["search_space"], where + ".search_space");
     if (j.contains("methods")) {
@@ -346,7 +412,12 @@ Scene load_scene(const std::string &path) {
 
 std::string scene_json(const Scene &scene) {
     json views = json::array();
-    for (const drr_view &v : scene.views) views.push_back(view_json(v));
+    for (std::size_t k = 0; k < scene.views.size(); ++k) {
+        json view = view_json(scene.views[k]);
+        const drr_view_output o = scene_output(scene, k);
+        if (o.mapping != DRR_MAPPING_NONE || o.intensity) view["output"] = output_json(o);
+        views.push_back(view);
+    }
     json methods = json::array();
     if (scene.features & DRR_FEATURE_SIDDON) methods.push_back("siddon");
     if (scene.features & DRR_FEATURE_TRILINEAR) methods.push_back("trilinear");
@@ -376,6 +447,20 @@ std::string scene_json(const Scene &scene) {
     }
     if (scene.has_isocenter) j["isocenter_ct_mm"] = scene.isocenter_ct_mm;
     return j.dump(2) + "\n";
+}
+
+drr_view_output scene_output(const Scene &scene, std::size_t k) {
+    if (k < scene.outputs.size()) return scene.outputs[k];
+    drr_view_output none;
+    std::memset(&none, 0, sizeof none);
+    return none;
+}
+
+void set_scene_views(Session &session, const Scene &scene) {
+    for (std::size_t k = 0; k < scene.views.size(); ++k) {
+        session.set_view(int(k), scene.views[k]);
+        session.set_view_output(int(k), scene_output(scene, k));
+    }
 }
 
 bool scene_has_calibration(const Scene &scene) { return !scene.calibration_file.empty() || !scene.calibration.empty(); }

@@ -33,6 +33,7 @@ struct Scene {
     bool has_isocenter = false;     // else the volume centre
     std::array<double, 3> isocenter_ct_mm{0, 0, 0};  // in the CT file's frame (a plan's isocentre)
     std::vector<drr_view> views;
+    std::vector<drr_view_output> outputs;  // of views[k] when k < size (else the line integral as it is)
     drr_search_space search{};
     uint32_t features = 0;  // DRR_FEATURE_* of the methods it uses
     int threads = 2;
@@ -57,6 +58,13 @@ std::string scene_json(const Scene &scene);
 
 // Whether the scene reads its CT through a calibration curve (in the file or given in the scene).
 bool scene_has_calibration(const Scene &scene);
+
+// What view k's pixels hold: its output in the scene, else the line integral as it is.
+drr_view_output scene_output(const Scene &scene, std::size_t k);
+
+// Sets every view of the scene in `session`, each with its output.
+class Session;
+void set_scene_views(Session &session, const Scene &scene);
 
 // The CT of the scene (its file, or the default phantom), with its curve.
 CtInput load_scene_ct(const Scene &scene);

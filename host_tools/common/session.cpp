@@ -35,6 +35,10 @@ void Session::set_view(int index, const drr_view &view) {
     views_.at(std::size_t(index)) = view;
 }
 
+void Session::set_view_output(int index, const drr_view_output &output) {
+    check(drr_set_view_output(context_, index, &output), "drr_set_view_output");
+}
+
 void Session::render(int view, int32_t method, const drr_pose &pose, std::vector<float> &image) {
     const drr_view &v = views_.at(std::size_t(view));
     image.resize(std::size_t(v.cols) * std::size_t(v.rows));

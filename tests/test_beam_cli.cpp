@@ -1,7 +1,9 @@
-// Calibration curves through the tools: a CSV given to drr-render (or a curve in a scene file)
-// replaces the linear formula as the closed form says; bad curves are refused naming the point.
+// The clinic's beam through the tools: a calibration curve (a CSV given to drr-render, or a curve
+// in a scene file) replaces the linear formula, and a view's output (beam-hardening mapping,
+// intensity) maps every pixel, as the closed form says; mistakes are refused naming the point or key.
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -84,6 +86,41 @@ TEST_CASE("Calibration curves that are no curve are refused, naming the file, li
     CHECK_MESSAGE(
         r.output.find(".ct.calibration: point 2 (HU -1000, mu 0 per mm): HU must increase") != std::string::npos,
         r.output);
+}
+
+}  // namespace
+
+namespace {
+
+TEST_CASE("drr-render --bh-polynomial and --intensity, and a scene view's output, map each pixel as drr.h says") {
+    Workdir dir;
+    REQUIRE(run(phantom_tool +
+                " --kind box --dims 32,32,32 --spacing 2,2,2 --box-lo 8,8,8 --box-hi 23,23,23 "
+                "--value 0 --background -1000 -o " +
+                dir / "box.mha")
+                .exit_code == 0);
+    const double p = 0.02 * 32.0;  // the central ray's line integral
+    const double mapped = 0.97 * p - 0.02 * p * p;
+    CHECK(double(central_pixel(dir, " --ct " + dir / "box.mha" + " --bh-polynomial 0.97,-0.02")) ==
+          doctest::Approx(mapped).epsilon(1e-6));
+    CHECK(double(central_pixel(dir, " --ct " + dir / "box.mha" + " --bh-polynomial 0.97,-0.02 --intensity 4095")) ==
+          doctest::Approx(4095.0 * std::exp(-mapped)).epsilon(1e-6));
+    write_text(dir / "scene.json", R"({"ct": {"file": "box.mha"}, "views": [{"gantry_deg": 0, "sad_mm": 1000,
+               "sid_mm": 1500, "cols": 9, "rows": 7, "pixel_mm": 1, "output": {"table": [[0, 0], [0.5, 0.49],
+               [1, 0.95]], "intensity_scale": 100}}]})");
+    const Result r = run(render_tool + " --scene " + dir / "scene.json" + " -o " + dir / "s.tif");
+    REQUIRE_MESSAGE(r.exit_code == 0, r.output);
+    const double table = 0.49 + (p - 0.5) / 0.5 * (0.95 - 0.49);
+    CHECK(double(drr::io::read_tiff_image(dir / "s.tif").pixels[3 * 9 + 4]) ==
+          doctest::Approx(100.0 * std::exp(-table)).epsilon(1e-6));
+    // Mistakes are named by their key.
+    write_text(dir / "bad.json", R"({"ct": {"file": "box.mha"}, "views": [{"gantry_deg": 0, "sad_mm": 1000,
+               "sid_mm": 1500, "cols": 9, "rows": 7, "pixel_mm": 1, "output": {"table": [[0, 0], [0, 1]]}}]})");
+    const Result bad = run(render_tool + " --scene " + dir / "bad.json" + " -o " + dir / "b.tif");
+    CHECK(bad.exit_code != 0);
+    CHECK_MESSAGE(
+        bad.output.find(".views[0].output.table[1]: line integrals must be >= 0 and increase") != std::string::npos,
+        bad.output);
 }
 
 }  // namespace
