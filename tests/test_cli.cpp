@@ -806,6 +806,29 @@ TEST_CASE("drr-register recovers the pose of noise-free radiographs of two views
     CHECK(mentions(measure, "xyz"));
 }
 
+TEST_CASE("drr-register-bench --polychromatic registers without and with the beam-hardening correction") {
+    LightFieldScene lf;
+    const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));
+    const Result bench = run(register_bench_tool + " --scene " + two +
+                             " --polychromatic --corrections none,polynomial --methods siddon --raycast-trials 1 "
+                             "--trials 1 --one-view-trials 0 --csv " +
+                             lf.dir / "b.csv");
+    REQUIRE_MESSAGE(bench.exit_code == 0, bench.output);
+    CHECK(mentions(bench, "correction from a water step wedge to"));
+    CHECK(mentions(bench, "| poly, uncorrected |"));
+    CHECK(mentions(bench, "| poly, corrected |"));
+    // The correction brings the DRRs closer to the polychromatic signal: its RMS is the smaller.
+    const std::vector<std::string> rms =
+        captures(bench.output, "uncorrected [0-9.]+ and ([0-9.]+), corrected [0-9.]+ and ([0-9.]+)");
+    REQUIRE(rms.size() == 2);
+    CHECK(std::stod(rms[1]) < 0.5 * std::stod(rms[0]));
+    const std::string csv = file_bytes(lf.dir / "b.csv");
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 3);  // header and two rows
+    const Result refused = run(register_bench_tool + " --scene " + two + " --corrections polynomial --trials 1");
+    CHECK(refused.exit_code != 0);
+    CHECK(mentions(refused, "corrects a polychromatic beam: add --polychromatic"));
+}
+
 TEST_CASE("drr-register-bench reports every method and measure it ran, in Markdown and CSV") {
     LightFieldScene lf;
     const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));

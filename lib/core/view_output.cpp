@@ -1,6 +1,7 @@
 #include "view_output.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace drr {
 
@@ -24,6 +25,44 @@ Status check_view_output(const ViewOutput &o) {
     return Status::ok;
 }
 
+namespace {
+
+// Selects rather than branches, so that loops over pixels vectorise.
+double clamped(double mapped) {
+    const double low = mapped < -max_line_integral ? -max_line_integral : mapped;
+    return low > max_line_integral ? max_line_integral : low;
+}
+
+// Horner for a block of pixels side by side: inner = c[n-1], then c[k] + p inner down to k = 0.
+constexpr int block_pixels = 16;
+void polynomial_block(const ViewOutput &o, const double *p, double *out) {
+    double inner[block_pixels] = {};
+    for (int k = o.count - 1; k >= 0; --k) {
+        const double c = o.coefficients[k];
+        for (int j = 0; j < block_pixels; ++j) inner[j] = c + p[j] * inner[j];
+    }
+    for (int j = 0; j < block_pixels; ++j) out[j] = clamped(p[j] * inner[j]);
+}
+
+}  // namespace
+
+void apply_view_output(const ViewOutput &o, float *row, int a0, int a1) {
+    const double scale = o.intensity_scale > 0.0 ? o.intensity_scale : 1.0;
+    for (int a = a0; a < a1; a += block_pixels) {
+        const int count = std::min(block_pixels, a1 - a);
+        double p[block_pixels] = {}, mapped[block_pixels];
+        for (int j = 0; j < count; ++j) p[j] = double(row[a + j]);
+        if (o.mapping == Mapping::polynomial)
+            polynomial_block(o, p, mapped);
+        else
+            for (int j = 0; j < count; ++j) mapped[j] = mapped_line_integral(o, double(row[a + j]));
+        if (o.intensity)
+            for (int j = 0; j < count; ++j) row[a + j] = float(scale * std::exp(-mapped[j]));
+        else
+            for (int j = 0; j < count; ++j) row[a + j] = float(mapped[j]);
+    }
+}
+
 double mapped_line_integral(const ViewOutput &o, double p) {
     double mapped = p;
     if (o.mapping == Mapping::polynomial) {
@@ -39,7 +78,7 @@ double mapped_line_integral(const ViewOutput &o, double p) {
         mapped = o.table_value[k - 1] + t * (o.table_value[k] - o.table_value[k - 1]);
     }
     // Bounded, so that every pixel is finite (also NaN-free: p itself is finite).
-    return std::min(std::max(mapped, -max_line_integral), max_line_integral);
+    return clamped(mapped);
 }
 
 }  // namespace drr

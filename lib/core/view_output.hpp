@@ -2,7 +2,6 @@
 // What a view's pixels hold (drr_view_output): the line integral, mapped by a beam-hardening
 // correction (polynomial or table), optionally as an intensity scale * exp(-value). Applied to
 // each pixel after it is rendered, by the thread that rendered it.
-#include <cmath>
 #include <cstdint>
 
 #include "status.hpp"
@@ -34,17 +33,9 @@ Status check_view_output(const ViewOutput &output);
 // The mapped value of line integral p: clamped to +-max_line_integral.
 double mapped_line_integral(const ViewOutput &output, double p);
 
-// What a pixel of line integral p holds under `output`.
-inline float output_pixel(const ViewOutput &output, float p) {
-    const double mapped = mapped_line_integral(output, double(p));
-    if (!output.intensity) return float(mapped);
-    const double scale = output.intensity_scale > 0.0 ? output.intensity_scale : 1.0;
-    return float(scale * std::exp(-mapped));
-}
-
-// Applies `output` to pixels a0..a1-1 of `row`.
-inline void apply_view_output(const ViewOutput &output, float *row, int a0, int a1) {
-    for (int a = a0; a < a1; ++a) row[a] = output_pixel(output, row[a]);
-}
+// Applies `output` to pixels a0..a1-1 of `row`: each pixel's value is mapped_line_integral() of
+// it (the polynomial evaluated for a block of pixels at once, term by term, so that the compiler
+// vectorises it; the same operations per pixel), then the intensity if asked for.
+void apply_view_output(const ViewOutput &output, float *row, int a0, int a1);
 
 }  // namespace drr
