@@ -26,11 +26,13 @@ struct TypicalScene {
     int views;
     bool slabs_loaded;   // into the context (slab_buffer_bytes), else borrowed (drr_attach_slab)
     int histogram_bins;  // mutual information; 0: NCC and gradient correlation only
+    bool calibration = false;  // room for a HU-to-mu calibration curve and its table
 };
 
 constexpr TypicalScene typical_scenes[] = {
     {"one view, exact ray casting", siddon, 1, false, 0},
     {"one view, exact and trilinear ray casting", siddon | trilinear, 1, false, 0},
+    {"one view, ray casting through a calibration curve", siddon | trilinear, 1, false, 0, true},
     {"one view, ray cast, registration (NCC, GC)", siddon | registration, 1, false, 0},
     {"one view, ray cast, registration with MI (32 bins)", siddon | registration, 1, false, 32},
     {"two views, ray cast, registration (NCC, GC)", siddon | registration, 2, false, 0},
@@ -96,6 +98,7 @@ int run(int cols, int rows, int threads) {
         scene.views = t.views;
         drr_config config = scene_config(scene, t.features, threads);
         config.histogram_bins = t.histogram_bins;
+        config.calibration = t.calibration ? 1 : 0;
         if (t.slabs_loaded) config.slab_buffer_bytes = largest_slab;
         std::uint64_t outside = 0;
         if ((t.features & lightfield) != 0 && !t.slabs_loaded)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace drr {
 
@@ -33,15 +34,26 @@ double clamped(double mapped) {
     return low > max_line_integral ? max_line_integral : low;
 }
 
-// Horner for a block of pixels side by side: inner = c[n-1], then c[k] + p inner down to k = 0.
+// Horner for 16 pixels side by side, in place: inner = c[n-1], then c[k] + p inner down to k = 0,
+// clamped. In float vectors of four, as the pixels are float: a registration maps every DRR it
+// renders, so this costs a few instructions a pixel (the value to a few float roundings).
 constexpr int block_pixels = 16;
-void polynomial_block(const ViewOutput &o, const double *p, double *out) {
-    double inner[block_pixels] = {};
+typedef float f4 __attribute__((vector_size(16)));
+
+void polynomial_block(const ViewOutput &o, float *p) {
+    f4 x[4], inner[4] = {};
+    std::memcpy(x, p, sizeof x);
     for (int k = o.count - 1; k >= 0; --k) {
-        const double c = o.coefficients[k];
-        for (int j = 0; j < block_pixels; ++j) inner[j] = c + p[j] * inner[j];
+        const float c = float(o.coefficients[k]);
+        for (int q = 0; q < 4; ++q) inner[q] = c + x[q] * inner[q];
     }
-    for (int j = 0; j < block_pixels; ++j) out[j] = clamped(p[j] * inner[j]);
+    constexpr float bound = float(max_line_integral);
+    for (int q = 0; q < 4; ++q) {
+        const f4 v = x[q] * inner[q];
+        const f4 low = v < -bound ? f4{} - bound : v;
+        x[q] = low > bound ? f4{} + bound : low;
+    }
+    std::memcpy(p, x, sizeof x);
 }
 
 }  // namespace
@@ -50,16 +62,15 @@ void apply_view_output(const ViewOutput &o, float *row, int a0, int a1) {
     const double scale = o.intensity_scale > 0.0 ? o.intensity_scale : 1.0;
     for (int a = a0; a < a1; a += block_pixels) {
         const int count = std::min(block_pixels, a1 - a);
-        double p[block_pixels] = {}, mapped[block_pixels];
-        for (int j = 0; j < count; ++j) p[j] = double(row[a + j]);
+        float block[block_pixels] = {};
+        for (int j = 0; j < count; ++j) block[j] = row[a + j];
         if (o.mapping == Mapping::polynomial)
-            polynomial_block(o, p, mapped);
-        else
-            for (int j = 0; j < count; ++j) mapped[j] = mapped_line_integral(o, double(row[a + j]));
+            polynomial_block(o, block);
+        else if (o.mapping == Mapping::table)
+            for (int j = 0; j < count; ++j) block[j] = float(mapped_line_integral(o, double(block[j])));
         if (o.intensity)
-            for (int j = 0; j < count; ++j) row[a + j] = float(scale * std::exp(-mapped[j]));
-        else
-            for (int j = 0; j < count; ++j) row[a + j] = float(mapped[j]);
+            for (int j = 0; j < count; ++j) block[j] = float(scale * std::exp(-double(block[j])));
+        for (int j = 0; j < count; ++j) row[a + j] = block[j];
     }
 }
 
