@@ -34,21 +34,22 @@ double clamped(double mapped) {
     return low > max_line_integral ? max_line_integral : low;
 }
 
-// Horner for 16 pixels side by side, in place: inner = c[n-1], then c[k] + p inner down to k = 0,
-// clamped. In float vectors of four, as the pixels are float: a registration maps every DRR it
-// renders, so this costs a few instructions a pixel (the value to a few float roundings).
-constexpr int block_pixels = 16;
+// Horner for 8 pixels side by side (a tile row), in place: inner = c[n-1], then c[k] + p inner
+// down to k = 0, clamped. In float vectors of four, as the pixels are float: a registration maps
+// every DRR it renders, so this must cost a few instructions a pixel (the value to a few float
+// roundings).
 typedef float f4 __attribute__((vector_size(16)));
+constexpr int block_pixels = 8;
 
-void polynomial_block(const ViewOutput &o, float *p) {
-    f4 x[4], inner[4] = {};
+void polynomial_block(const float *c, int count, float *p) {
+    f4 x[2], inner[2] = {};
     std::memcpy(x, p, sizeof x);
-    for (int k = o.count - 1; k >= 0; --k) {
-        const float c = float(o.coefficients[k]);
-        for (int q = 0; q < 4; ++q) inner[q] = c + x[q] * inner[q];
+    for (int k = count - 1; k >= 0; --k) {
+        inner[0] = c[k] + x[0] * inner[0];
+        inner[1] = c[k] + x[1] * inner[1];
     }
     constexpr float bound = float(max_line_integral);
-    for (int q = 0; q < 4; ++q) {
+    for (int q = 0; q < 2; ++q) {
         const f4 v = x[q] * inner[q];
         const f4 low = v < -bound ? f4{} - bound : v;
         x[q] = low > bound ? f4{} + bound : low;
@@ -59,18 +60,23 @@ void polynomial_block(const ViewOutput &o, float *p) {
 }  // namespace
 
 void apply_view_output(const ViewOutput &o, float *row, int a0, int a1) {
-    const double scale = o.intensity_scale > 0.0 ? o.intensity_scale : 1.0;
-    for (int a = a0; a < a1; a += block_pixels) {
-        const int count = std::min(block_pixels, a1 - a);
-        float block[block_pixels] = {};
-        for (int j = 0; j < count; ++j) block[j] = row[a + j];
-        if (o.mapping == Mapping::polynomial)
-            polynomial_block(o, block);
-        else if (o.mapping == Mapping::table)
-            for (int j = 0; j < count; ++j) block[j] = float(mapped_line_integral(o, double(block[j])));
-        if (o.intensity)
-            for (int j = 0; j < count; ++j) block[j] = float(scale * std::exp(-double(block[j])));
-        for (int j = 0; j < count; ++j) row[a + j] = block[j];
+    if (o.mapping == Mapping::polynomial) {
+        float c[max_output_terms];
+        for (int k = 0; k < o.count; ++k) c[k] = float(o.coefficients[k]);
+        int a = a0;
+        for (; a + block_pixels <= a1; a += block_pixels) polynomial_block(c, o.count, row + a);
+        if (a < a1) {
+            float rest[block_pixels] = {};
+            std::memcpy(rest, row + a, std::size_t(a1 - a) * sizeof(float));
+            polynomial_block(c, o.count, rest);
+            std::memcpy(row + a, rest, std::size_t(a1 - a) * sizeof(float));
+        }
+    } else if (o.mapping == Mapping::table) {
+        for (int a = a0; a < a1; ++a) row[a] = float(mapped_line_integral(o, double(row[a])));
+    }
+    if (o.intensity) {
+        const float scale = float(o.intensity_scale > 0.0 ? o.intensity_scale : 1.0);
+        for (int a = a0; a < a1; ++a) row[a] = scale * std::exp(-row[a]);  // float exp: float pixels
     }
 }
 
