@@ -12,6 +12,7 @@
 #include <cstring>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include <CLI/CLI.hpp>
@@ -181,8 +182,7 @@ std::array<double, 4> fit_correction(double p_max) {
 }
 
 drr_view_output correction_output(const std::array<double, 4> &fit) {
-    drr_view_output o;
-    std::memset(&o, 0, sizeof o);
+    drr_view_output o = line_integral_output();
     o.mapping = DRR_MAPPING_POLYNOMIAL;
     o.count = 3;
     for (int k = 0; k < 3; ++k) o.coefficients[k] = fit[std::size_t(k)];
@@ -233,9 +233,11 @@ std::string arm_name(const Arm &arm) {
 Row run_arm(const Arm &arm, const Scene &scene, Session &session, const std::vector<Trial> &cases,
             const std::vector<std::array<double, 3>> &points, const std::array<double, 3> &isocenter,
             int max_evaluations, const drr_view_output &correction, std::ofstream *log) {
-    drr_view_output none;
-    std::memset(&none, 0, sizeof none);
-    for (int v = 0; v < int(scene.views.size()); ++v) session.set_view_output(v, arm.corrected ? correction : none);
+    // A polychromatic arm's DRRs: with or without the correction; else the scene's own outputs.
+    for (int v = 0; v < int(scene.views.size()); ++v)
+        session.set_view_output(v, arm.corrected        ? correction
+                                   : arm.beam == "poly" ? line_integral_output()
+                                                        : scene_output(scene, std::size_t(v)));
     const int32_t measure = measure_from_name(arm.measure), method = method_from_name(arm.method);
     drr_register_params params = scene_register_params(scene, measure, method, arm.views, max_evaluations);
     params.clock = &steady_seconds;
@@ -370,20 +372,30 @@ int run(const Options &o) {
     std::vector<std::array<double, 2>> beam_pixels;  // polychromatic: each truth pixel's p and measured log
     {
         drr_config truth_config = register_config(scene, DRR_METHOD_SIDDON, 0);
-        truth_config.calibration = 1;
-        Session truth_session(truth_config), bone_session(truth_config);
-        // Polychromatic: soft tissue's and bone's line integrals, each through its share of mu.
-        drr_volume soft = builder.ct.volume, bone = builder.ct.volume;
-        soft.calibration = soft_share;
-        bone.calibration = bone_share;
-        soft.calibration_points = bone.calibration_points = 2;
-        soft.air_threshold_hu = bone.air_threshold_hu = -1000.0;  // the whole volume in both
-        truth_session.set_volume(o.polychromatic ? soft : builder.ct.volume, builder.isocenter.data());
-        bone_session.set_volume(bone, builder.isocenter.data());
-        for (int v = 0; v < views; ++v) {
-            truth_session.set_view(v, scene.views[std::size_t(v)]);
-            bone_session.set_view(v, scene.views[std::size_t(v)]);
+        truth_config.calibration = o.polychromatic ? 1 : 0;
+        Session truth_session(truth_config);
+        std::unique_ptr<Session> bone_session;
+        if (o.polychromatic) {
+            // Soft tissue's and bone's line integrals, each through its share of the linear formula's
+            // mu: a CT of int16 HU read by that formula with the library's mu of water.
+            const drr_volume &ct = builder.ct.volume;
+            if (ct.voxel_type != DRR_VOXEL_I16_HU || ct.calibration != nullptr || ct.mu_water_per_mm != 0.0)
+                throw std::invalid_argument(
+                    "--polychromatic splits the linear formula's mu of an int16 HU CT: a "
+                    "float CT, a calibration curve or another mu of water is not supported");
+            drr_volume soft = ct, bone = ct;
+            soft.calibration = soft_share;
+            bone.calibration = bone_share;
+            soft.calibration_points = bone.calibration_points = 2;
+            soft.air_threshold_hu = bone.air_threshold_hu = -1000.0;  // the whole volume in both
+            truth_session.set_volume(soft, builder.isocenter.data());
+            bone_session = std::make_unique<Session>(truth_config);
+            bone_session->set_volume(bone, builder.isocenter.data());
+            for (int v = 0; v < views; ++v) bone_session->set_view(v, scene.views[std::size_t(v)]);
+        } else {
+            truth_session.set_volume(builder.ct.volume, builder.isocenter.data());
         }
+        for (int v = 0; v < views; ++v) truth_session.set_view(v, scene.views[std::size_t(v)]);
         for (Trial &t : cases) {
             double x[6];
             for (int k = 0; k < 6; ++k)
@@ -392,7 +404,7 @@ int run(const Options &o) {
             for (int v = 0; v < views; ++v) {
                 std::vector<float> p, p_bone;
                 truth_session.render(v, DRR_METHOD_SIDDON, t.truth, p);
-                if (o.polychromatic) bone_session.render(v, DRR_METHOD_SIDDON, t.truth, p_bone);
+                if (o.polychromatic) bone_session->render(v, DRR_METHOD_SIDDON, t.truth, p_bone);
                 for (std::size_t k = 0; k < p.size(); ++k) {
                     const double total = double(p[k]) + (o.polychromatic ? double(p_bone[k]) : 0.0);
                     longest = std::max(longest, total);

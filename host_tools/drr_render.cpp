@@ -72,8 +72,7 @@ drr::tools::Scene scene_of(const Options &o, bool threads_given) {
     drr_view view;
     check(drr_view_from_gantry(o.sad, o.sid, o.gantry, size[0], size[1], o.pixel, &view), "drr_view_from_gantry");
     scene.views = {view};
-    drr_view_output output;
-    std::memset(&output, 0, sizeof output);
+    drr_view_output output = line_integral_output();
     if (!o.bh_polynomial.empty()) {
         const std::vector<double> c = parse_number_list(o.bh_polynomial, "--bh-polynomial");
         if (c.empty() || c.size() > DRR_MAX_OUTPUT_TERMS)

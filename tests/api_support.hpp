@@ -134,6 +134,7 @@ struct Unwritten {
 inline drr_volume describe_volume(int n, double spacing, int32_t type, const void *voxels) {
     drr_volume vol;
     std::memset(&vol, 0, sizeof vol);
+    vol.struct_size = sizeof vol;
     for (int a = 0; a < 3; ++a) {
         vol.dims[a] = n;
         vol.spacing_mm[a] = spacing;

@@ -135,6 +135,7 @@ TEST_CASE("After init, no call allocates: set volume, set view, render, errors" 
     // A beam-hardening polynomial and an intensity on one view.
     drr_view_output output;
     std::memset(&output, 0, sizeof output);
+    output.struct_size = sizeof output;
     output.mapping = DRR_MAPPING_POLYNOMIAL;
     output.count = 2;
     output.coefficients[0] = 0.97;

@@ -73,6 +73,7 @@ TEST_CASE("Calibration curves that are no curve are refused, naming the file, li
     refused("-1000,0\n500,0.02\n100,0.03\n", "", "point 3 (HU 100, mu 0.03 per mm): HU must increase");
     refused("-1000,0\n0,-0.02\n", "", "point 2 (HU 0, mu -0.02 per mm): an attenuation is not negative");
     refused("-1000,0\n0,nan\n", "", "point 2 (HU 0, mu nan per mm): not finite");
+    refused("-1000,0\n0,0.02\n1000,0.002\n", "", "point 3 (HU 1000, mu 0.002 per mm): mu must not fall as HU rise");
     refused("-1000,0\n0,200\n", "", "above 100");
     refused("0,0.02\n", "", "has 2 to 64 points, this one 1");
     refused("-1000,0\n0,0.02,7\n", "", "line 2 is not two numbers (HU, mu per mm)");

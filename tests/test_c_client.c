@@ -100,12 +100,14 @@ int main(void) {
     cfg.max_cols = COLS;
     cfg.max_rows = ROWS;
     cfg.features = DRR_FEATURE_SIDDON;
+    cfg.calibration = 1; /* room for a calibration curve */
     bytes = drr_context_size(&cfg);
     expect(bytes > 0, "context size");
     if (posix_memalign(&memory, DRR_CONTEXT_ALIGNMENT, bytes) != 0) return 1;
     expect(drr_context_init(memory, bytes, &cfg, &ctx) == DRR_OK, "init");
 
     memset(&volume, 0, sizeof volume);
+    volume.struct_size = sizeof volume;
     for (a = 0; a < 3; ++a) {
         volume.dims[a] = N;
         volume.spacing_mm[a] = 1.5;
@@ -123,6 +125,31 @@ int main(void) {
            "trilinear not configured");
     expect(strncmp(drr_status_string(DRR_ERR_UNSUPPORTED), "DRR_ERR_UNSUPPORTED", 19) == 0, "status name");
     expect(drr_version_number() == DRR_VERSION_NUMBER, "version");
+    /* The clinic's beam from C: a calibration curve (0 HU -> 0.019 per mm), the volume's axes
+     * turned (i -> z, j -> x, k -> y: the centred cube is the same cube) and a beam-hardening
+     * polynomial on the view. */
+    {
+        static const drr_calibration_point curve[2] = {{-1000.0, 0.0}, {0.0, 0.019}};
+        drr_view_output out;
+        double mu = 0.0, p = 0.019 * 24.0;
+        volume.calibration = curve;
+        volume.calibration_points = 2;
+        volume.direction[1] = volume.direction[5] = volume.direction[6] = 1.0; /* rows 010, 001, 100 */
+        expect(drr_set_volume(ctx, &volume, isocenter) == DRR_OK, "calibrated, turned volume");
+        memset(&out, 0, sizeof out);
+        out.struct_size = sizeof out;
+        out.mapping = DRR_MAPPING_POLYNOMIAL;
+        out.count = 2;
+        out.coefficients[0] = 0.9;
+        out.coefficients[1] = -0.01;
+        expect(drr_set_view_output(ctx, 0, &out) == DRR_OK, "view output");
+        expect(drr_render(ctx, 0, DRR_METHOD_SIDDON, &pose, image, COLS * ROWS) == DRR_OK, "render through the curve");
+        expect(fabs(image[2 * COLS + 2] - (0.9 * p - 0.01 * p * p)) < 1e-5, "central pixel = mapped curve mu * 24 mm");
+        expect(drr_calibrated_mu(curve, 2, -500.0, &mu) == DRR_OK && fabs(mu - 0.0095) < 1e-12, "curve at -500 HU");
+        volume.calibration = NULL; /* the plain volume again, for the light-field part */
+        volume.calibration_points = 0;
+        memset(volume.direction, 0, sizeof volume.direction);
+    }
     free(memory);
 
     if ((drr_compiled_features() & DRR_FEATURE_LIGHTFIELD) == 0) {

@@ -111,7 +111,7 @@ TEST_CASE("Calibration: an int16 CT with a curve renders as the float CT of the 
     }
 }
 
-TEST_CASE("Calibration: the curve is copied into the context, and the air threshold reads it" *
+TEST_CASE("Calibration: the curve is read into the context (not borrowed), and the air threshold reads it" *
           needs(DRR_FEATURE_SIDDON)) {
     const int n = 12, side = 5;
     std::vector<int16_t> voxels(std::size_t(n) * n * n, -1000);
@@ -164,6 +164,7 @@ TEST_CASE("Calibration: bad curves are refused with their own status and keep th
     refuse(DRR_ERR_NOT_FINITE, {{-1000, 0}, {nan, 0.02}}, "NaN HU");
     refuse(DRR_ERR_NOT_FINITE, {{-1000, 0}, {0, inf}}, "infinite mu");
     refuse(DRR_ERR_ARGUMENT, {{-1000, -0.001}, {0, 0.02}}, "negative mu");
+    refuse(DRR_ERR_ARGUMENT, {{-1000, 0}, {0, 0.02}, {1000, 0.019}}, "mu falling as HU rise");
     refuse(DRR_ERR_RANGE, {{-1000, 0}, {0, std::nextafter(DRR_MAX_MU_PER_MM, 1e9)}}, "mu beyond the limit");
     {
         drr_volume v = good;
@@ -188,8 +189,8 @@ TEST_CASE("Calibration: bad curves are refused with their own status and keep th
 TEST_CASE("Calibration: the context holds the table only when configured for it" * needs(DRR_FEATURE_SIDDON)) {
     const drr_config plain = make_config(1, 1, 8, 8, DRR_FEATURE_SIDDON);
     const drr_config calibrated = calibrated_config(DRR_FEATURE_SIDDON, 1, 8);
-    // 65536 floats and 64 points, each rounded up to the context alignment.
-    CHECK(drr_context_size(&calibrated) - drr_context_size(&plain) == 65536 * 4 + 64 * 16);
+    // 65536 floats, a multiple of the context alignment.
+    CHECK(drr_context_size(&calibrated) - drr_context_size(&plain) == 65536 * 4);
 }
 
 TEST_CASE("Calibration: slabs are built through the curve and know it by the fingerprint" *

@@ -131,6 +131,7 @@ struct TurnedBlock {
     drr_volume volume() const {
         drr_volume v;
         std::memset(&v, 0, sizeof v);
+        v.struct_size = sizeof v;
         for (int a = 0; a < 3; ++a) {
             v.dims[a] = dims[a];
             v.spacing_mm[a] = spacing[a];
@@ -227,6 +228,7 @@ struct PermutedCopy {
                                const int16_t *voxels, const double *direction) {
         drr_volume v;
         std::memset(&v, 0, sizeof v);
+        v.struct_size = sizeof v;
         for (int a = 0; a < 3; ++a) {
             v.dims[a] = dims[a];
             v.spacing_mm[a] = spacing[a];

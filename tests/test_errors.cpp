@@ -172,6 +172,8 @@ TEST_CASE("drr_set_volume refuses bad volumes with their own status and keeps th
         expect_refused(scene.mem, expected, what, [&] { return drr_set_volume(scene.mem.ctx, &v, iso); });
     };
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.voxels = nullptr; }, "NULL voxels");
+    refuse(
+        DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.struct_size = 96; }, "another struct size (0.4's)");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.dims[1] = 0; }, "zero dim");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.dims[2] = -4; }, "negative dim");
     refuse(DRR_ERR_ARGUMENT, [](drr_volume &v, double *) { v.spacing_mm[0] = 0.0; }, "zero spacing");

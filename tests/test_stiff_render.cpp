@@ -61,6 +61,7 @@ struct BoxScene {
                 for (int i = s.first[0]; i <= s.last[0]; ++i) mu[at(i, j, k)] = float(tissue_mu);
         drr_volume volume;
         std::memset(&volume, 0, sizeof volume);
+        volume.struct_size = sizeof volume;
         for (int a = 0; a < 3; ++a) {
             volume.dims[a] = s.dims[a];
             volume.spacing_mm[a] = s.spacing;

@@ -16,9 +16,15 @@ namespace {
 
 using namespace drr::test;
 
-drr_view_output polynomial(std::vector<double> c, double intensity_scale = -1.0) {
+drr_view_output none() {
     drr_view_output o;
     std::memset(&o, 0, sizeof o);
+    o.struct_size = sizeof o;
+    return o;
+}
+
+drr_view_output polynomial(std::vector<double> c, double intensity_scale = -1.0) {
+    drr_view_output o = none();
     o.mapping = DRR_MAPPING_POLYNOMIAL;
     o.count = int32_t(c.size());
     std::copy(c.begin(), c.end(), o.coefficients);
@@ -27,8 +33,7 @@ drr_view_output polynomial(std::vector<double> c, double intensity_scale = -1.0)
 }
 
 drr_view_output table(std::vector<double> p, std::vector<double> value) {
-    drr_view_output o;
-    std::memset(&o, 0, sizeof o);
+    drr_view_output o = none();
     o.mapping = DRR_MAPPING_TABLE;
     o.count = int32_t(p.size());
     std::copy(p.begin(), p.end(), o.table_p);
@@ -48,7 +53,7 @@ double expected_pixel(const drr_view_output &o, double p) {
         v = o.table_value[k - 1] +
             (p - o.table_p[k - 1]) / (o.table_p[k] - o.table_p[k - 1]) * (o.table_value[k] - o.table_value[k - 1]);
     }
-    if (o.intensity) v = (o.intensity_scale > 0 ? o.intensity_scale : 1.0) * std::exp(-v);
+    if (o.intensity) v = (o.intensity_scale > 0 ? o.intensity_scale : 1.0) * std::exp(-std::max(v, 0.0));
     return v;
 }
 
@@ -81,6 +86,7 @@ TEST_CASE("View output: polynomial and table mappings and intensities are the cl
         table({0.0, 0.25, 0.5, 0.7}, {0.0, 0.245, 0.48, 0.66}),  // a step wedge's, continued beyond 0.7
         polynomial({0.97, -0.021}, 0.0),                         // intensity, scale 0 = 1
         polynomial({1.0}, 16383.0),                              // a detector's counts
+        polynomial({-1.0, 0.5}, 100.0),                          // mostly below 0: never brighter than the scale
     };
     for (int32_t method : ray_cast_methods()) {
         Scene scene;
@@ -98,9 +104,8 @@ TEST_CASE("View output: polynomial and table mappings and intensities are the cl
                                 k, ": line integral ", p[k], " gave ", mapped[k], ", expected ", expected);
             }
         }
-        drr_view_output none;
-        std::memset(&none, 0, sizeof none);
-        REQUIRE(drr_set_view_output(scene.mem.ctx, 0, &none) == DRR_OK);
+        const drr_view_output identity = none();
+        REQUIRE(drr_set_view_output(scene.mem.ctx, 0, &identity) == DRR_OK);
         const std::vector<float> back = scene.render(method);
         CHECK(std::memcmp(back.data(), p.data(), p.size() * sizeof(float)) == 0);
     }
@@ -117,7 +122,7 @@ TEST_CASE("View output: the same bits for 1 and 3 threads" * needs_a_ray_caster(
     }
 }
 
-TEST_CASE("View output: bad outputs are refused with their own status and change nothing" * needs(DRR_FEATURE_SIDDON)) {
+TEST_CASE("View output: bad outputs are refused with their own status and change nothing" * needs_a_ray_caster()) {
     Scene scene;
     const auto refuse = [&](drr_status expected, drr_view_output o, const char *what, int index = 0) {
         expect_refused(scene.mem, expected, what, [&] { return drr_set_view_output(scene.mem.ctx, index, &o); });
@@ -151,6 +156,17 @@ TEST_CASE("View output: bad outputs are refused with their own status and change
     refuse(DRR_ERR_ARGUMENT, polynomial({1.0, 2e6}), "coefficient beyond 1e6");
     refuse(DRR_ERR_ARGUMENT, table({0.0}, {0.0}), "table of one point");
     refuse(DRR_ERR_ARGUMENT, table({0.0, 2.0, 1.0}, {0.0, 1.0, 2.0}), "table not increasing");
+    // Found by review: points 1e-310 apart made the slope infinite and every pixel NaN.
+    refuse(DRR_ERR_ARGUMENT, table({0.0, 1e-310}, {0.0, 0.0}), "table points closer than 1e-6");
+    refuse(
+        DRR_ERR_ARGUMENT,
+        [] {
+            drr_view_output o = polynomial({1.0});
+            o.struct_size = 8;
+            return o;
+        }(),
+        "another struct size");
+    refuse(DRR_ERR_ARGUMENT, polynomial({1.0}, 2e9), "scale beyond 1e9");
     refuse(DRR_ERR_ARGUMENT, table({-1.0, 2.0}, {0.0, 1.0}), "table below 0");
     refuse(DRR_ERR_NOT_FINITE, table({0.0, inf_value}, {0.0, 1.0}), "infinite table point");
     refuse(DRR_ERR_ARGUMENT, table({0.0, 1.0}, {0.0, 2e9}), "table value beyond the limit");
@@ -204,9 +220,8 @@ TEST_CASE("View output: applied after light-field interpolation; slab samples st
     CHECK(std::memcmp(plain.blob.data(), with_output.blob.data(), plain.blob.size()) == 0);
     REQUIRE(drr_attach_slab(scene.ctx(), 0, plain.blob.data(), plain.blob.size()) == DRR_OK);
     const std::vector<float> mapped = scene.render(DRR_METHOD_LIGHTFIELD, inside_poses[0]);
-    drr_view_output none;
-    std::memset(&none, 0, sizeof none);
-    REQUIRE(drr_set_view_output(scene.ctx(), 0, &none) == DRR_OK);
+    const drr_view_output identity = none();
+    REQUIRE(drr_set_view_output(scene.ctx(), 0, &identity) == DRR_OK);
     const std::vector<float> p = scene.render(DRR_METHOD_LIGHTFIELD, inside_poses[0]);
     CHECK(*std::max_element(p.begin(), p.end()) > 0.5f);
     for (std::size_t k = 0; k < p.size(); ++k)

@@ -117,6 +117,7 @@ int main(void) {
 
     make_ct();
     memset(&volume, 0, sizeof volume);
+    volume.struct_size = sizeof volume;
     for (k = 0; k < 3; ++k) {
         volume.dims[k] = N;
         volume.spacing_mm[k] = 4.0;

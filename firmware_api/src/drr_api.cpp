@@ -63,11 +63,7 @@ static_assert(DRR_CONTEXT_ALIGNMENT == drr::context_alignment && DRR_MAX_THREADS
                   DRR_DIRECTION_TOLERANCE == drr::direction_tolerance,
               "limits must agree");
 
-static_assert(sizeof(drr_calibration_point) == sizeof(drr::CalibrationPoint) &&
-                  offsetof(drr_calibration_point, hu) == offsetof(drr::CalibrationPoint, hu) &&
-                  offsetof(drr_calibration_point, mu_per_mm) == offsetof(drr::CalibrationPoint, mu_per_mm) &&
-                  DRR_MAX_CALIBRATION_POINTS == drr::max_calibration_points,
-              "calibration points are read in place");
+static_assert(DRR_MAX_CALIBRATION_POINTS == drr::max_calibration_points, "calibration curves must agree");
 static_assert(DRR_MAX_OUTPUT_TERMS == drr::max_output_terms && DRR_MAPPING_NONE == int(drr::Mapping::none) &&
                   DRR_MAPPING_POLYNOMIAL == int(drr::Mapping::polynomial) &&
                   DRR_MAPPING_TABLE == int(drr::Mapping::table),
@@ -95,7 +91,17 @@ bool to_core(const drr_config *cfg, drr::Config *out) {
     return true;
 }
 
-drr::VolumeDesc to_core(const drr_volume &v) {
+// The points of a C curve as the core's (at most max_calibration_points into `copy`): NULL stays
+// NULL, and a count out of range keeps its count, for the core to refuse.
+const drr::CalibrationPoint *to_core(const drr_calibration_point *points, int32_t count,
+                                     drr::CalibrationPoint copy[drr::max_calibration_points]) {
+    if (points == nullptr) return nullptr;
+    for (int32_t k = 0; k < count && k < drr::max_calibration_points; ++k)
+        copy[k] = {points[k].hu, points[k].mu_per_mm};
+    return copy;
+}
+
+drr::VolumeDesc to_core(const drr_volume &v, drr::CalibrationPoint curve[drr::max_calibration_points]) {
     drr::VolumeDesc out;
     for (int a = 0; a < 3; ++a) {
         out.dims[a] = v.dims[a];
@@ -107,7 +113,7 @@ drr::VolumeDesc to_core(const drr_volume &v) {
     out.mu_water_per_mm = v.mu_water_per_mm;
     out.air_threshold_hu = v.air_threshold_hu;
     for (int e = 0; e < 9; ++e) out.direction[e] = v.direction[e];
-    out.calibration = reinterpret_cast<const drr::CalibrationPoint *>(v.calibration);
+    out.calibration = to_core(v.calibration, v.calibration_points, curve);
     out.calibration_points = v.calibration_points;
     return out;
 }
@@ -249,8 +255,10 @@ drr_status drr_context_init(void *memory, size_t bytes, const drr_config *cfg, d
 
 drr_status drr_set_volume(drr_context *ctx, const drr_volume *volume, const double isocenter_ct_mm[3]) {
     if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
-    if (volume == nullptr || isocenter_ct_mm == nullptr) return DRR_ERR_ARGUMENT;
-    return to_c(core(ctx)->set_volume(to_core(*volume), isocenter_ct_mm));
+    if (volume == nullptr || isocenter_ct_mm == nullptr || volume->struct_size != sizeof(drr_volume))
+        return DRR_ERR_ARGUMENT;
+    drr::CalibrationPoint curve[drr::max_calibration_points];
+    return to_c(core(ctx)->set_volume(to_core(*volume, curve), isocenter_ct_mm));
 }
 
 drr_status drr_set_view(drr_context *ctx, int32_t index, const drr_view *view) {
@@ -261,7 +269,7 @@ drr_status drr_set_view(drr_context *ctx, int32_t index, const drr_view *view) {
 
 drr_status drr_set_view_output(drr_context *ctx, int32_t index, const drr_view_output *output) {
     if (!drr::Context::is_valid(core(ctx))) return DRR_ERR_STATE;
-    if (output == nullptr) return DRR_ERR_ARGUMENT;
+    if (output == nullptr || output->struct_size != sizeof(drr_view_output)) return DRR_ERR_ARGUMENT;
     if (output->intensity != 0 && output->intensity != 1) return DRR_ERR_ARGUMENT;
     drr::ViewOutput o;
     o.mapping = drr::Mapping(output->mapping);
@@ -288,7 +296,8 @@ drr_status drr_view_from_gantry(double sad_mm, double sid_mm, double gantry_deg,
 
 drr_status drr_calibrated_mu(const drr_calibration_point *points, int32_t count, double hu, double *mu_per_mm) {
     if (mu_per_mm == nullptr) return DRR_ERR_ARGUMENT;
-    const auto *curve = reinterpret_cast<const drr::CalibrationPoint *>(points);
+    drr::CalibrationPoint copy[drr::max_calibration_points];
+    const drr::CalibrationPoint *curve = to_core(points, count, copy);
     const Status status = drr::check_calibration(curve, count);
     if (status != Status::ok) return to_c(status);
     if (std::isnan(hu)) return DRR_ERR_NOT_FINITE;

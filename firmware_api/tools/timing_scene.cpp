@@ -27,6 +27,7 @@ void make_phantom(TimingScene &scene) {
                                    {phantom_spacing_mm, phantom_spacing_mm, phantom_spacing_mm});
     drr_volume &v = scene.volume;
     std::memset(&v, 0, sizeof v);
+    v.struct_size = sizeof v;
     for (int a = 0; a < 3; ++a) {
         v.dims[a] = scene.ct.dims[a];
         v.spacing_mm[a] = scene.ct.spacing_mm[a];

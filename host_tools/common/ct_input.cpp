@@ -20,16 +20,6 @@ void hu_to_mu(io::Volume &v, double mu_water) {
     for (float &value : v.f32) value = float(mu_water * std::max(0.0, 1.0 + double(value) / 1000.0));
 }
 
-// Float HU to float mu through a calibration curve, by the firmware's own evaluation of it.
-void calibrated_hu_to_mu(io::Volume &v, const std::vector<drr_calibration_point> &curve) {
-    for (float &value : v.f32) {
-        double mu = 0.0;
-        if (drr_calibrated_mu(curve.data(), int32_t(curve.size()), double(value), &mu) != DRR_OK)
-            throw std::invalid_argument("calibration curve refused by the firmware");  // checked before: not reached
-        value = float(mu);
-    }
-}
-
 // Float HU that are whole numbers within int16 (as Plastimatch and most scanners write them)
 // become int16 HU without loss: half the memory, and the exact integer path of the firmware.
 bool float_hu_to_short(io::Volume &v) {
@@ -136,6 +126,7 @@ Units units_from_name(const std::string &name) {
 drr_volume describe(const io::Volume &v, const io::Matrix3 &to_room, double mu_water_per_mm, double air_threshold_hu) {
     drr_volume volume;
     std::memset(&volume, 0, sizeof volume);
+    volume.struct_size = sizeof volume;
     const std::array<double, 3> origin = io::times(to_room, v.origin_mm);
     for (int a = 0; a < 3; ++a) {
         volume.dims[a] = v.dims[a];
@@ -167,6 +158,8 @@ void check_calibration_curve(const std::vector<drr_calibration_point> &curve, co
         if (!std::isfinite(point.hu) || !std::isfinite(point.mu_per_mm)) fail(p, point, "not finite");
         if (p > 0 && !(point.hu > curve[p - 1].hu)) fail(p, point, "HU must increase from point to point");
         if (point.mu_per_mm < 0.0) fail(p, point, "an attenuation is not negative");
+        if (p > 0 && point.mu_per_mm < curve[p - 1].mu_per_mm)
+            fail(p, point, "mu must not fall as HU rise (denser tissue attenuates no less)");
         if (point.mu_per_mm > DRR_MAX_MU_PER_MM)
             fail(p, point, "above " + std::to_string(DRR_MAX_MU_PER_MM) + " per mm, no material's attenuation");
     }
@@ -214,13 +207,18 @@ CtInput load_ct(const CtRequest &request) {
     }
     const double mu_water = request.mu_water_per_mm > 0.0 ? request.mu_water_per_mm : DRR_DEFAULT_MU_WATER_PER_MM;
     if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32 && !float_hu_to_short(ct.voxels)) {
+        // As float mu, the firmware would clip air by the linear formula, not the curve.
         if (calibrated)
-            calibrated_hu_to_mu(ct.voxels, request.calibration);
-        else
-            hu_to_mu(ct.voxels, mu_water);
+            throw io::FileError(path,
+                                "a calibration curve needs HU as whole numbers within int16 (this CT's are "
+                                "not): convert it to int16 HU first");
+        hu_to_mu(ct.voxels, mu_water);
     }
     if (units == Units::mu && ct.voxels.kind == io::VoxelKind::i16) short_to_float(ct.voxels);
     ct.setup = resolve_setup(patient_setup, ct.voxels, path.empty() ? "default phantom" : path, series);
+    // Say so where nobody gave the setup of a file: a patient's MetaImage is in DICOM's LPS axes.
+    if (!path.empty() && !series && patient_setup.empty())
+        ct.description += " (axes taken as the room's: no patient setup given)";
     ct.volume = describe(ct.voxels, patient_to_room(ct.setup), request.mu_water_per_mm, request.air_threshold_hu);
     // int16 HU go through the curve in the firmware; float voxels are mu already.
     if (calibrated && ct.voxels.kind == io::VoxelKind::i16) {

@@ -60,15 +60,17 @@ struct CtRequest {
 // Reads request.path (a MetaImage file, or a folder holding one DICOM CT series:
 // io/dicom_series.hpp, always HU), or makes the default torso phantom (256^3 at 2 mm) when it is
 // empty. int16 files in HU are passed as they are; float files and series in HU become int16 HU
-// when every value is a whole number within int16 (no loss), else mu (by the curve, or the linear
-// formula with mu_water); files in mu are used as mu (int16 ones converted to float); a series with
-// units mu is refused.
+// when every value is a whole number within int16 (no loss), else mu by the linear formula with
+// mu_water; files in mu are used as mu (int16 ones converted to float); a series with units mu is
+// refused.
 // patient_setup: "HFS", "FFS", "HFP", "FFP", or "" when not stated: then a series' Patient
 // Position, and the room frame for a MetaImage file or the phantom. A series that states another
 // Patient Position than the one given, or none when none is given, is refused, and so is a setup
 // for the phantom (it lies in the room's axes).
 // calibration: checked (check_calibration_curve); int16 HU voxels are then read through it by the
-// firmware (drr_volume.calibration), and it refuses units mu and a mu of water.
+// firmware (drr_volume.calibration), and it refuses units mu, a mu of water and float HU that
+// int16 cannot hold (as float mu they would be clipped by the linear formula's air threshold).
+// A MetaImage file read without a setup says so in its description.
 // Throws io::FileError for a file or series that cannot be read, or a NaN or infinite voxel;
 // std::invalid_argument for an unknown setup name or a bad curve.
 CtInput load_ct(const CtRequest &request);

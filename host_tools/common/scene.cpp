@@ -122,8 +122,7 @@ void check_explicit_view(const drr_view &view, const std::string &where) {
 // that a mistake is named by its key.
 drr_view_output read_output(const json &j, const std::string &where) {
     only_keys(j, {"polynomial", "table", "intensity_scale"}, where);
-    drr_view_output o;
-    std::memset(&o, 0, sizeof o);
+    drr_view_output o = line_integral_output();
     if (j.contains("polynomial") && j.contains("table")) fail(where, "give a polynomial or a table, not both");
     const auto count_of = [&where](const json &a, const std::string &key, std::size_t least) {
         if (!a.is_array() || a.size() < least || a.size() > DRR_MAX_OUTPUT_TERMS)
@@ -146,8 +145,8 @@ drr_view_output read_output(const json &j, const std::string &where) {
         for (int32_t k = 0; k < o.count; ++k) {
             const std::string key = where + ".table[" + std::to_string(k) + "]";
             const std::array<double, 2> point = numbers<2>(j["table"][std::size_t(k)], key);
-            if (point[0] < 0.0 || (k > 0 && !(point[0] > o.table_p[k - 1])))
-                fail(key, "line integrals must be >= 0 and increase from point to point");
+            if (point[0] < 0.0 || (k > 0 && !(point[0] >= o.table_p[k - 1] + 1e-6)))
+                fail(key, "line integrals must be >= 0 and increase by at least 1e-6 from point to point");
             if (std::abs(point[1]) > DRR_MAX_LINE_INTEGRAL) fail(key, "the value must be within +-1e9");
             o.table_p[k] = point[0];
             o.table_value[k] = point[1];
@@ -156,7 +155,8 @@ drr_view_output read_output(const json &j, const std::string &where) {
     if (j.contains("intensity_scale")) {
         o.intensity = 1;
         o.intensity_scale = number(j["intensity_scale"], where + ".intensity_scale");
-        if (!(o.intensity_scale > 0.0)) fail(where + ".intensity_scale", "must be positive");
+        if (!(o.intensity_scale > 0.0 && o.intensity_scale <= 1e9))
+            fail(where + ".intensity_scale", "must be in (0, 1e9]");
     }
     return o;
 }
@@ -335,10 +335,8 @@ Scene scene_from_json(const json &j, const std::string &where) {
         for (std::size_t k = 0; k < views.size(); ++k) {
             const std::string key = where + ".views[" + std::to_string(k) + "]";
             scene.views.push_back(read_view(views[k], key));
-            drr_view_output none;
-            std::memset(&none, 0, sizeof none);
             scene.outputs.push_back(views[k].contains("output") ? read_output(views[k]["output"], key + ".output")
-                                                                : none);
+                                                                : line_integral_output());
         }
     }
     if (j.contains("search_space")) scene.search = read_search(j["search_space"], where + ".search_space");
@@ -449,11 +447,15 @@ std::string scene_json(const Scene &scene) {
     return j.dump(2) + "\n";
 }
 
-drr_view_output scene_output(const Scene &scene, std::size_t k) {
-    if (k < scene.outputs.size()) return scene.outputs[k];
+drr_view_output line_integral_output() {
     drr_view_output none;
     std::memset(&none, 0, sizeof none);
+    none.struct_size = sizeof none;
     return none;
+}
+
+drr_view_output scene_output(const Scene &scene, std::size_t k) {
+    return k < scene.outputs.size() ? scene.outputs[k] : line_integral_output();
 }
 
 void set_scene_views(Session &session, const Scene &scene) {

@@ -59,6 +59,9 @@ std::string scene_json(const Scene &scene);
 // Whether the scene reads its CT through a calibration curve (in the file or given in the scene).
 bool scene_has_calibration(const Scene &scene);
 
+// The output that leaves every pixel the line integral it is (drr_view_output all zero).
+drr_view_output line_integral_output();
+
 // What view k's pixels hold: its output in the scene, else the line integral as it is.
 drr_view_output scene_output(const Scene &scene, std::size_t k);
 

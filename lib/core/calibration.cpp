@@ -11,6 +11,8 @@ Status check_calibration(const CalibrationPoint *points, int count) {
     for (int p = 0; p < count; ++p) {
         if (points[p].mu_per_mm < 0.0) return Status::argument;
         if (p > 0 && !(points[p].hu > points[p - 1].hu)) return Status::argument;
+        // Denser is never less attenuating: a dip would also make dense voxels air for clipping.
+        if (p > 0 && points[p].mu_per_mm < points[p - 1].mu_per_mm) return Status::argument;
     }
     for (int p = 0; p < count; ++p)
         if (points[p].mu_per_mm > max_mu_per_mm) return Status::range;

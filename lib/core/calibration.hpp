@@ -13,7 +13,8 @@ inline constexpr std::size_t calibration_table_entries = 65536;
 inline constexpr int calibration_table_offset = 32768;
 
 // Status::ok for 2..max_calibration_points points with finite, strictly increasing HU and
-// finite mu in 0..max_mu_per_mm; else not_finite, argument or range (drr.h, drr_volume).
+// finite, non-decreasing mu in 0..max_mu_per_mm; else not_finite, argument or range (drr.h,
+// drr_volume).
 Status check_calibration(const CalibrationPoint *points, int count);
 
 // The curve at `hu`: linear between neighbouring points, constant beyond the first and last.

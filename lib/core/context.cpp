@@ -74,7 +74,6 @@ Status Context::set_volume(const VolumeDesc &volume, const double isocenter_ct_m
     IndexBox tissue;
     if (calibrated) {
         // Nothing below can fail, so the old volume's curve may be overwritten now.
-        std::copy(volume.calibration, volume.calibration + volume.calibration_points, calibration_curve());
         fill_calibration_table(volume.calibration, volume.calibration_points, calibration_table());
         grid.mu_per_value = 1.0;
         grid.mu_of_hu = calibration_table();

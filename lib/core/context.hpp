@@ -84,7 +84,6 @@ private:
         return reinterpret_cast<T *>(reinterpret_cast<char *>(this) + offset);
     }
     float *calibration_table() { return at<float>(layout_.calibration_table); }
-    CalibrationPoint *calibration_curve() { return at<CalibrationPoint>(layout_.calibration_points); }
     // The grid a render walks: the context's, with the calibration table when the volume has a curve.
     VoxelGrid render_grid() {
         VoxelGrid grid = grid_;
@@ -123,7 +122,7 @@ private:
     double trilinear_step_mm_ = 1.0;
     std::uint64_t views_set_ = 0;
     std::uint64_t ct_fingerprint_ = 0;  // light field only: of the volume set
-    int calibration_points_ = 0;        // the volume's curve (points at layout_.calibration_points); 0: none
+    int calibration_points_ = 0;  // points of the volume's curve (its table at layout_.calibration_table); 0: none
 };
 
 }  // namespace drr

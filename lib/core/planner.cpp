@@ -87,8 +87,6 @@ Status plan_layout(const Config &config, Layout *out) {
     if (config.calibration) {
         layout.calibration_table = layout.total;
         layout.total += align_up(calibration_table_entries * sizeof(float));
-        layout.calibration_points = layout.total;
-        layout.total += align_up(std::size_t(max_calibration_points) * sizeof(CalibrationPoint));
     }
     if (config.slab_buffer_bytes != 0) {
         // The buffers must fit the address space with the rest (a 32-bit controller).

@@ -21,8 +21,7 @@ struct Layout {
     std::size_t radiograph_gradients = 0;  // registration: per view 2 x (max_cols x max_rows + coarse) floats
     std::size_t band_sums = 0;   // registration: the similarity measures' band sums
     std::size_t histograms = 0;  // registration with mutual information: threads x bins x bins counts
-    std::size_t calibration_table = 0;   // with calibration: mu of every int16 HU (calibration.hpp)
-    std::size_t calibration_points = 0;  // with calibration: max_calibration_points CalibrationPoint
+    std::size_t calibration_table = 0;  // with calibration: mu of every int16 HU (calibration.hpp)
     std::size_t total = 0;       // bytes of the whole context
 };
 

@@ -18,11 +18,14 @@ Status check_view_output(const ViewOutput &o) {
         const double b = polynomial ? 0.0 : o.table_value[k];
         if (!std::isfinite(a) || !std::isfinite(b)) return Status::not_finite;
         if (polynomial && std::abs(a) > max_output_coefficient) return Status::argument;
-        if (!polynomial && (a < 0.0 || (k > 0 && !(a > o.table_p[k - 1])) || std::abs(b) > max_line_integral))
+        if (!polynomial &&
+            (a < 0.0 || (k > 0 && !(a >= o.table_p[k - 1] + min_table_step)) || std::abs(b) > max_line_integral))
             return Status::argument;
     }
     if (!std::isfinite(o.intensity_scale)) return Status::not_finite;
-    if (o.intensity_scale < 0.0 || (!o.intensity && o.intensity_scale != 0.0)) return Status::argument;
+    if (o.intensity_scale < 0.0 || o.intensity_scale > max_intensity_scale ||
+        (!o.intensity && o.intensity_scale != 0.0))
+        return Status::argument;
     return Status::ok;
 }
 
@@ -30,6 +33,7 @@ namespace {
 
 // Selects rather than branches, so that loops over pixels vectorise.
 double clamped(double mapped) {
+    if (mapped != mapped) return 0.0;  // not from finite, checked terms; if ever, 0, not NaN
     const double low = mapped < -max_line_integral ? -max_line_integral : mapped;
     return low > max_line_integral ? max_line_integral : low;
 }
@@ -52,7 +56,8 @@ void polynomial_block(const float *c, int count, float *p) {
     for (int q = 0; q < 2; ++q) {
         const f4 v = x[q] * inner[q];
         const f4 low = v < -bound ? f4{} - bound : v;
-        x[q] = low > bound ? f4{} + bound : low;
+        const f4 high = low > bound ? f4{} + bound : low;
+        x[q] = v == v ? high : f4{};  // NaN cannot arise from finite terms; if it did, 0, not NaN
     }
     std::memcpy(p, x, sizeof x);
 }
@@ -76,7 +81,8 @@ void apply_view_output(const ViewOutput &o, float *row, int a0, int a1) {
     }
     if (o.intensity) {
         const float scale = float(o.intensity_scale > 0.0 ? o.intensity_scale : 1.0);
-        for (int a = a0; a < a1; ++a) row[a] = scale * std::exp(-row[a]);  // float exp: float pixels
+        // No pixel brighter than an unattenuated one: the exponent is at least 0 (float exp: float pixels).
+        for (int a = a0; a < a1; ++a) row[a] = scale * std::exp(-(row[a] > 0.0f ? row[a] : 0.0f));
     }
 }
 

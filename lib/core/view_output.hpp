@@ -11,6 +11,8 @@ namespace drr {
 
 inline constexpr int max_output_terms = 16;  // drr.h: DRR_MAX_OUTPUT_TERMS
 inline constexpr double max_output_coefficient = 1e6;
+inline constexpr double min_table_step = 1e-6;  // between a table's line integrals
+inline constexpr double max_intensity_scale = 1e9;
 
 enum class Mapping : std::int32_t { none = 0, polynomial = 1, table = 2 };
 
@@ -33,9 +35,9 @@ Status check_view_output(const ViewOutput &output);
 // The mapped value of line integral p: clamped to +-max_line_integral.
 double mapped_line_integral(const ViewOutput &output, double p);
 
-// Applies `output` to pixels a0..a1-1 of `row`: each pixel's value is mapped_line_integral() of
-// it (the polynomial evaluated for a block of pixels at once, term by term, so that the compiler
-// vectorises it; the same operations per pixel), then the intensity if asked for.
+// Applies `output` to pixels a0..a1-1 of `row`: the mapping (a polynomial in float vectors, 8
+// pixels at a time, to a few float roundings of mapped_line_integral(); a table as it says),
+// then the intensity if asked for: scale * exp(-max(value, 0)), in float.
 void apply_view_output(const ViewOutput &output, float *row, int a0, int a1);
 
 }  // namespace drr

@@ -66,6 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
 
     drr_volume volume;
     std::memset(&volume, 0, sizeof volume);
+    volume.struct_size = sizeof volume;
     for (int a = 0; a < 3; ++a) volume.dims[a] = 1 + in.take<uint8_t>() % 6;
     if (shape & 0x40) {
         // The extent first, then the axis: the order C++17 gave the assignment this was

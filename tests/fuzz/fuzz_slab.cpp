@@ -47,6 +47,7 @@ World &world() {
         for (int i = 0; i < n * n * n; ++i) w.voxels[std::size_t(i)] = int16_t((i * 37) % 200);
         drr_volume volume;
         std::memset(&volume, 0, sizeof volume);
+        volume.struct_size = sizeof volume;
         for (int a = 0; a < 3; ++a) {
             volume.dims[a] = n;
             volume.spacing_mm[a] = 4.0;

@@ -9,7 +9,9 @@
  *   2. Hand that much memory, 64-byte aligned, to drr_context_init(). The library places all of
  *      its state in it and warms up its thread team. The memory stays the caller's: free it after
  *      the last call, there is no destroy function.
- *   3. drr_set_volume() once per CT, drr_set_view() once per imager.
+ *   3. drr_set_volume() once per CT (with the clinic's calibration curve, if any),
+ *      drr_set_view() once per imager (drr_set_view_output() for a beam-hardening mapping or
+ *      intensities).
  *   3b. With light fields: drr_attach_slab() (borrowed) or drr_slab_load_begin/chunk/end()
  *      (copied into the context) once per view, with a slab built offline by drr-slab.
  *   4. drr_render() as often as needed. From init on, no call allocates memory or throws, and
@@ -31,10 +33,12 @@
  *
  * Frames and units (see README.md, "Conventions")
  *   Lengths in mm, angles in degrees. CT frame: voxel (i, j, k) is centred at
- *   origin + (i*sx, j*sy, k*sz); memory order i fastest. Room frame: isocentre at the origin.
+ *   origin + D (i*sx, j*sy, k*sz), D the volume's direction (the identity unless given);
+ *   memory order i fastest. Room frame: isocentre at the origin, IEC 61217 fixed axes.
  *   A pose maps CT to room: x_room = R * (x_ct - c) + t with R = Rz(rz) * Ry(ry) * Rx(rx) and c
  *   the isocentre given in CT coordinates to drr_set_volume(). A DRR pixel is the line integral
- *   of the attenuation mu (per mm) from the source to the pixel centre: dimensionless.
+ *   of the attenuation mu (per mm) from the source to the pixel centre: dimensionless (unless
+ *   the view's output maps it, drr_set_view_output()).
  */
 #ifndef DRR_DRR_H
 #define DRR_DRR_H
@@ -157,7 +161,7 @@ typedef struct drr_config {
                                   of DRR_MEASURE_MUTUAL_INFORMATION (2..256; threads * bins^2 counts are
                                   reserved); 0 = no mutual information. Must be 0 without registration. */
     int32_t calibration;        /* in: 1 = the context can hold a calibration curve (drr_volume.calibration):
-                                  its points and a table of mu for every int16 HU, 256 KiB; 0 = none
+                                  a table of mu for every int16 HU, 256 KiB; 0 = none
                                   (a volume with a curve is then DRR_ERR_UNSUPPORTED) */
 } drr_config;
 
@@ -183,6 +187,8 @@ typedef struct drr_calibration_point {
  * the patient setup (head or feet first, supine or prone) into `direction`, `origin_mm` and the
  * isocentre, so that the pose stays a correction in the room (README.md, "Frames"). */
 typedef struct drr_volume {
+    uint32_t struct_size;      /* in: sizeof(drr_volume), so that old and new callers are told apart
+                                  (DRR_ERR_ARGUMENT otherwise); zero the rest before filling it */
     int32_t dims[3];           /* in: voxels along i, j, k, each >= 1 */
     double spacing_mm[3];      /* in: voxel size along i, j, k, finite and > 0 */
     double origin_mm[3];       /* in: CT-frame centre of voxel (0, 0, 0), finite */
@@ -200,16 +206,19 @@ typedef struct drr_volume {
                                   between consecutive points and constant beyond the first and the
                                   last. HU strictly increasing (DRR_ERR_ARGUMENT), finite
                                   (DRR_ERR_NOT_FINITE), mu >= 0 (DRR_ERR_ARGUMENT) and <=
-                                  DRR_MAX_MU_PER_MM (DRR_ERR_RANGE). Copied into the context (not
-                                  borrowed); needs drr_config.calibration (DRR_ERR_UNSUPPORTED),
-                                  int16 voxels and mu_water_per_mm 0 (DRR_ERR_ARGUMENT). The air
-                                  threshold then compares the curve's mu. NULL = the linear formula. */
+                                  DRR_MAX_MU_PER_MM (DRR_ERR_RANGE). Read at drr_set_volume() into
+                                  the context's table (not borrowed: the points may change after);
+                                  needs drr_config.calibration (DRR_ERR_UNSUPPORTED),
+                                  int16 voxels and mu_water_per_mm 0 (DRR_ERR_ARGUMENT). mu must
+                                  not fall as HU rise (DRR_ERR_ARGUMENT). The air threshold then
+                                  compares the curve's mu. NULL = the linear formula. */
     int32_t calibration_points; /* in: points of `calibration`, 2..DRR_MAX_CALIBRATION_POINTS; 0 with NULL */
-    double direction[9];       /* in: row-major 3x3 whose columns are e_i, e_j, e_k (see above);
-                                  all zero = the identity (voxel axes along the CT axes); else
-                                  finite and orthonormal within DRR_DIRECTION_TOLERANCE (a mirror
-                                  axis is allowed), DRR_ERR_GEOMETRY otherwise. The 8 corners of
-                                  the volume must lie within DRR_MAX_COORDINATE_MM. */
+    double direction[9];        /* in: row-major 3x3 whose columns are e_i, e_j, e_k (see above);
+                                   all zero = the identity (voxel axes along the CT axes); else
+                                   finite (DRR_ERR_NOT_FINITE) and orthonormal within
+                                   DRR_DIRECTION_TOLERANCE (a mirrored axis is allowed;
+                                   DRR_ERR_GEOMETRY otherwise). The 8 corners of the volume must
+                                   lie within DRR_MAX_COORDINATE_MM (DRR_ERR_ARGUMENT). */
 } drr_volume;
 
 /* Columns of drr_volume.direction must be unit and orthogonal to within this, as detector axes
@@ -308,27 +317,31 @@ DRR_NODISCARD drr_status drr_set_view(drr_context *ctx, int32_t index, const drr
  * step wedge, from the line integral of the CT's mu to the log signal of its detector), and
  * optionally as an intensity, scale * exp(-value), as a detector counts. Applied to every pixel
  * after ray casting or light-field interpolation, and to the DRRs of a registration; not to slab
- * samples, which stay line integrals. All zero (the default) = the line integral as it is. The
- * mapped value is clamped to +-DRR_MAX_LINE_INTEGRAL, so every pixel stays finite. */
+ * samples, which stay line integrals. All zero but struct_size (the default) = the line integral
+ * as it is: a ray that misses the CT then gives 0, with an intensity the scale. The mapped value
+ * is clamped to +-DRR_MAX_LINE_INTEGRAL, and an intensity's exponent to values >= 0 (no pixel
+ * brighter than an unattenuated one), so every pixel stays finite. */
 typedef struct drr_view_output {
+    uint32_t struct_size;                      /* in: sizeof(drr_view_output) (DRR_ERR_ARGUMENT otherwise) */
     int32_t mapping;                           /* in: DRR_MAPPING_* */
     int32_t count;                             /* in: polynomial: terms, 1..DRR_MAX_OUTPUT_TERMS; table: points,
                                                   2..DRR_MAX_OUTPUT_TERMS; none: 0 */
     double coefficients[DRR_MAX_OUTPUT_TERMS]; /* in: polynomial: c[0..count-1], finite, |c| <= 1e6 */
-    double table_p[DRR_MAX_OUTPUT_TERMS];      /* in: table: line integrals, finite, >= 0, strictly increasing */
+    double table_p[DRR_MAX_OUTPUT_TERMS];      /* in: table: line integrals, finite, >= 0, increasing
+                                                   by at least 1e-6 from point to point */
     double table_value[DRR_MAX_OUTPUT_TERMS];  /* in: table: the mapped value at each, finite, |v| <= 1e9 */
     int32_t intensity;                         /* in: 0 = pixels hold the mapped line integral; 1 = the intensity
                                                   intensity_scale * exp(-mapped) */
-    double intensity_scale;                    /* in: with intensity 1: the unattenuated pixel's value, finite and > 0
-                                                  (0 = 1); else 0 */
+    double intensity_scale;                    /* in: with intensity 1: the unattenuated pixel's value, finite,
+                                                  0..1e9 (0 = 1); else 0 */
 } drr_view_output;
 
 /*
  * Sets what view `index`'s pixels hold (drr_view_output); it lasts until set again, whatever view
- * is set at the index. Errors: DRR_ERR_ARGUMENT (NULL, an unknown mapping or intensity flag, a
- * count out of range, a table not increasing or below 0, a coefficient or value beyond its
- * bound, a negative scale, a scale without intensity), DRR_ERR_NOT_FINITE (a NaN or infinity),
- * DRR_ERR_CAPACITY (index >= max_views); nothing changes then.
+ * is set at the index. Errors: DRR_ERR_ARGUMENT (NULL, another struct_size, an unknown mapping
+ * or intensity flag, a count out of range, a table not increasing by 1e-6 or below 0, a
+ * coefficient, value or scale beyond its bound, a negative scale, a scale without intensity), DRR_ERR_NOT_FINITE (a NaN
+ * or infinity), DRR_ERR_CAPACITY (index >= max_views); nothing changes then.
  */
 DRR_NODISCARD drr_status drr_set_view_output(drr_context *ctx, int32_t index, const drr_view_output *output);
 
