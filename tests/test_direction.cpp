@@ -108,6 +108,23 @@ double largest_difference(const std::vector<float> &a, const std::vector<float> 
     return worst;
 }
 
+// A volume of these voxels, their axes turned by `direction` (row-major; nullptr: the identity).
+drr_volume volume_of(const int dims[3], const double spacing[3], const double origin[3], int32_t type,
+                     const void *voxels, const double *direction) {
+    drr_volume v;
+    std::memset(&v, 0, sizeof v);
+    v.struct_size = sizeof v;
+    for (int a = 0; a < 3; ++a) {
+        v.dims[a] = dims[a];
+        v.spacing_mm[a] = spacing[a];
+        v.origin_mm[a] = origin[a];
+    }
+    if (direction != nullptr) std::copy(direction, direction + 9, v.direction);
+    v.voxel_type = type;
+    v.voxels = voxels;
+    return v;
+}
+
 // A float mu volume holding one block; voxel axes turned (or mirrored) by `direction`.
 struct TurnedBlock {
     std::array<int, 3> dims{20, 16, 12};
@@ -129,18 +146,7 @@ struct TurnedBlock {
         origin = Vec{3, -2, 5} - times(direction, half_extent);
     }
     drr_volume volume() const {
-        drr_volume v;
-        std::memset(&v, 0, sizeof v);
-        v.struct_size = sizeof v;
-        for (int a = 0; a < 3; ++a) {
-            v.dims[a] = dims[a];
-            v.spacing_mm[a] = spacing[a];
-            v.origin_mm[a] = origin[a];
-        }
-        std::copy(direction.begin(), direction.end(), v.direction);
-        v.voxel_type = DRR_VOXEL_F32_MU;
-        v.voxels = voxels.data();
-        return v;
+        return volume_of(dims.data(), spacing.data(), origin.data(), DRR_VOXEL_F32_MU, voxels.data(), direction.data());
     }
     // The block in the CT frame: centre, axes and half sizes from the voxel faces.
     Vec centre() const {
@@ -216,28 +222,13 @@ struct PermutedCopy {
                     permuted[(std::size_t(k) * m[1] + j) * m[0] + i] =
                         plain[(std::size_t(i) * n[1] + k) * n[0] + (n[0] - 1 - j)];
         const double plain_origin[3] = {-17.0, -16.25, -13.5};  // centred on the CT origin
-        plain_volume = describe(n, s, plain_origin, plain.data(), nullptr);
+        plain_volume = volume_of(n, s, plain_origin, DRR_VOXEL_I16_HU, plain.data(), nullptr);
         const int dims[3] = {m[0], m[1], m[2]};
         const double spacing[3] = {s[2], s[0], s[1]};
         // Its voxel (0, 0, 0) is the plain one at (n0 - 1, 0, 0); e_i = z, e_j = -x, e_k = y.
         const double origin[3] = {-17.0 + (n[0] - 1) * s[0], -16.25, -13.5};
         const double direction[9] = {0, -1, 0, 0, 0, 1, 1, 0, 0};
-        permuted_volume = describe(dims, spacing, origin, permuted.data(), direction);
-    }
-    static drr_volume describe(const int dims[3], const double spacing[3], const double origin[3],
-                               const int16_t *voxels, const double *direction) {
-        drr_volume v;
-        std::memset(&v, 0, sizeof v);
-        v.struct_size = sizeof v;
-        for (int a = 0; a < 3; ++a) {
-            v.dims[a] = dims[a];
-            v.spacing_mm[a] = spacing[a];
-            v.origin_mm[a] = origin[a];
-        }
-        if (direction != nullptr) std::copy(direction, direction + 9, v.direction);
-        v.voxel_type = DRR_VOXEL_I16_HU;
-        v.voxels = voxels;
-        return v;
+        permuted_volume = volume_of(dims, spacing, origin, DRR_VOXEL_I16_HU, permuted.data(), direction);
     }
 };
 

@@ -41,6 +41,13 @@ drr_view_output table(std::vector<double> p, std::vector<double> value) {
     return o;
 }
 
+// `o` with one field changed (a bad value to refuse).
+template <typename Change>
+drr_view_output changed(drr_view_output o, Change change) {
+    change(o);
+    return o;
+}
+
 // What the test expects of a pixel of line integral p, written out from drr.h's words.
 double expected_pixel(const drr_view_output &o, double p) {
     double v = p;
@@ -127,81 +134,32 @@ TEST_CASE("View output: bad outputs are refused with their own status and change
     const auto refuse = [&](drr_status expected, drr_view_output o, const char *what, int index = 0) {
         expect_refused(scene.mem, expected, what, [&] { return drr_set_view_output(scene.mem.ctx, index, &o); });
     };
-    refuse(
-        DRR_ERR_ARGUMENT,
-        [] {
-            drr_view_output o = polynomial({1.0});
-            o.mapping = 3;
-            return o;
-        }(),
-        "unknown mapping");
+    refuse(DRR_ERR_ARGUMENT, changed(polynomial({1.0}), [](drr_view_output &o) { o.mapping = 3; }), "unknown mapping");
     refuse(DRR_ERR_ARGUMENT, polynomial({}), "polynomial without terms");
-    refuse(
-        DRR_ERR_ARGUMENT,
-        [] {
-            drr_view_output o = polynomial({1.0});
-            o.count = DRR_MAX_OUTPUT_TERMS + 1;
-            return o;
-        }(),
-        "too many terms");
-    refuse(
-        DRR_ERR_ARGUMENT,
-        [] {
-            drr_view_output o = polynomial({1.0});
-            o.mapping = DRR_MAPPING_NONE;
-            return o;
-        }(),
-        "a count without a mapping");
+    refuse(DRR_ERR_ARGUMENT, changed(polynomial({1.0}), [](drr_view_output &o) { o.count = DRR_MAX_OUTPUT_TERMS + 1; }),
+           "too many terms");
+    refuse(DRR_ERR_ARGUMENT, changed(polynomial({1.0}), [](drr_view_output &o) { o.mapping = DRR_MAPPING_NONE; }),
+           "a count without a mapping");
     refuse(DRR_ERR_NOT_FINITE, polynomial({1.0, nan_value}), "NaN coefficient");
     refuse(DRR_ERR_ARGUMENT, polynomial({1.0, 2e6}), "coefficient beyond 1e6");
     refuse(DRR_ERR_ARGUMENT, table({0.0}, {0.0}), "table of one point");
     refuse(DRR_ERR_ARGUMENT, table({0.0, 2.0, 1.0}, {0.0, 1.0, 2.0}), "table not increasing");
     // Found by review: points 1e-310 apart made the slope infinite and every pixel NaN.
     refuse(DRR_ERR_ARGUMENT, table({0.0, 1e-310}, {0.0, 0.0}), "table points closer than 1e-6");
-    refuse(
-        DRR_ERR_ARGUMENT,
-        [] {
-            drr_view_output o = polynomial({1.0});
-            o.struct_size = 8;
-            return o;
-        }(),
-        "another struct size");
+    refuse(DRR_ERR_ARGUMENT, changed(polynomial({1.0}), [](drr_view_output &o) { o.struct_size = 8; }),
+           "another struct size");
     refuse(DRR_ERR_ARGUMENT, polynomial({1.0}, 2e9), "scale beyond 1e9");
     refuse(DRR_ERR_ARGUMENT, table({-1.0, 2.0}, {0.0, 1.0}), "table below 0");
     refuse(DRR_ERR_NOT_FINITE, table({0.0, inf_value}, {0.0, 1.0}), "infinite table point");
     refuse(DRR_ERR_ARGUMENT, table({0.0, 1.0}, {0.0, 2e9}), "table value beyond the limit");
-    refuse(
-        DRR_ERR_ARGUMENT,
-        [] {
-            drr_view_output o = polynomial({1.0});
-            o.intensity = 2;
-            return o;
-        }(),
-        "unknown intensity flag");
-    refuse(
-        DRR_ERR_ARGUMENT,
-        [] {
-            drr_view_output o = polynomial({1.0}, 1.0);
-            o.intensity_scale = -5.0;
-            return o;
-        }(),
-        "negative scale");
-    refuse(
-        DRR_ERR_ARGUMENT,
-        [] {
-            drr_view_output o = polynomial({1.0});
-            o.intensity_scale = 3.0;
-            return o;
-        }(),
-        "scale without intensity");
-    refuse(
-        DRR_ERR_NOT_FINITE,
-        [] {
-            drr_view_output o = polynomial({1.0}, 1.0);
-            o.intensity_scale = nan_value;
-            return o;
-        }(),
-        "NaN scale");
+    refuse(DRR_ERR_ARGUMENT, changed(polynomial({1.0}), [](drr_view_output &o) { o.intensity = 2; }),
+           "unknown intensity flag");
+    refuse(DRR_ERR_ARGUMENT, changed(polynomial({1.0}, 1.0), [](drr_view_output &o) { o.intensity_scale = -5.0; }),
+           "negative scale");
+    refuse(DRR_ERR_ARGUMENT, changed(polynomial({1.0}), [](drr_view_output &o) { o.intensity_scale = 3.0; }),
+           "scale without intensity");
+    refuse(DRR_ERR_NOT_FINITE,
+           changed(polynomial({1.0}, 1.0), [](drr_view_output &o) { o.intensity_scale = nan_value; }), "NaN scale");
     refuse(DRR_ERR_CAPACITY, polynomial({1.0}), "view beyond max_views", 2);
     refuse(DRR_ERR_ARGUMENT, polynomial({1.0}), "negative view", -1);
     CHECK(drr_set_view_output(scene.mem.ctx, 0, nullptr) == DRR_ERR_ARGUMENT);
