@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.25)
 
 # The version lives in one place, firmware_api/include/drr/drr.h; the project reads it from there.
@@ -13,21 +14,29 @@ option(DRR_BUILD_HOST_TOOLS "Build the host tools (need libtiff, libpng, zlib, C
 option(DRR_BUILD_TESTS "Build the test suite" ON)
 option(DRR_BUILD_TIMING "Build drr-timing, the target's timing program (firmware dependencies only)" ON)
 
-# Features a scene may leave out: a build without one holds none of its code, and its calls return
-# DRR_ERR_UNSUPPORTED (lib/core/features.hpp). README.md, "Leaving features out".
-option(DRR_WITH_SIDDON "Exact ray casting (Siddon, Jacobs et al.); light slabs are built with it" ON)
-option(DRR_WITH_TRILINEAR "Fixed-step trilinear ray casting" ON)
-option(DRR_WITH_LIGHTFIELD "Light-field rendering from slabs, the slab calls and formats" ON)
-option(DRR_WITH_REGISTRATION "drr_register(): similarity measures and optimisers" ON)
-if(NOT DRR_WITH_SIDDON AND NOT DRR_WITH_TRILINEAR AND NOT DRR_WITH_LIGHTFIELD)
-  message(FATAL_ERROR "DRR_WITH_SIDDON, DRR_WITH_TRILINEAR, DRR_WITH_LIGHTFIELD: at least one way to render is needed")
-endif()
+# Features a scene may leave out, one folder of lib/drr/ each (lib/features.cmake): a build
+# without one holds none of its code, and its calls return DRR_ERR_UNSUPPORTED
+# (lib/drr/common/features.hpp). docs/building.md, "Leaving features out".
+include(lib/features.cmake)
 set(drr_all_features ON)
-foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+set(drr_can_render OFF)
+set(drr_renderers "")
+foreach(feature IN LISTS DRR_FEATURES)
+  option(DRR_WITH_${feature} "${DRR_FEATURE_SUMMARY_${feature}}" ON)
   if(NOT DRR_WITH_${feature})
     set(drr_all_features OFF)
   endif()
+  if(DRR_FEATURE_RENDERS_${feature})
+    list(APPEND drr_renderers DRR_WITH_${feature})
+    if(DRR_WITH_${feature})
+      set(drr_can_render ON)
+    endif()
+  endif()
 endforeach()
+if(NOT drr_can_render)
+  list(JOIN drr_renderers ", " drr_renderers)
+  message(FATAL_ERROR "${drr_renderers}: at least one way to render is needed")
+endif()
 # The host tools render with every method, build slabs and register: a trimmed build is a firmware build.
 if(DRR_BUILD_HOST_TOOLS AND NOT drr_all_features)
   message(FATAL_ERROR "DRR_BUILD_HOST_TOOLS needs every DRR_WITH_* feature; set -DDRR_BUILD_HOST_TOOLS=OFF "
@@ -61,10 +70,6 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_subdirectory(lib)
 add_subdirectory(firmware_api)
-# The default phantom: the host tools and drr-timing build it; it needs only OpenMP.
-if(DRR_BUILD_HOST_TOOLS OR DRR_BUILD_TIMING)
-  add_subdirectory(host_tools/phantom)
-endif()
 if(DRR_BUILD_HOST_TOOLS)
   add_subdirectory(host_tools)
 endif()

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The C API the controller links: drr.h and a thin shim over the core, in one library that holds
 # the core's objects too (static by default; DRR_BUILD_SHARED for a shared one that exports the
 # drr_* functions alone).
@@ -35,8 +36,11 @@ endif()
 
 include(package.cmake)
 
-# drr-timing, the target's timing program: drr.h, the default phantom, the C++ standard library,
-# OpenMP and POSIX only, so it builds in the firmware and cross builds.
-if(DRR_BUILD_TIMING)
+# The firmware's own programs (tools/: drr-timing, the target's timing program, and
+# drr-context-sizes) and what they share with the host tools, which sit above this layer: the
+# default phantom (phantom/) and the machine line (tools/machine.cpp). drr.h, the C++ standard
+# library, OpenMP and POSIX only, so they build in the firmware and cross builds.
+if(DRR_BUILD_TIMING OR DRR_BUILD_HOST_TOOLS)
+  add_subdirectory(phantom)
   add_subdirectory(tools)
 endif()

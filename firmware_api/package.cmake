@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # cmake --install: the library, drr.h, a CMake package (find_package(drr) gives drr::drr) and a
 # pkg-config file (drr.pc). Every version here is the project's, read from drr.h (the one source
 # of truth, see the top-level CMakeLists.txt); drr.pc also names the slab format version.
@@ -6,7 +7,7 @@ file(STRINGS include/drr/drr.h drr_slab_version_line REGEX "^#define DRR_SLAB_FO
 string(REGEX MATCH "[0-9]+" DRR_SLAB_FORMAT_VERSION "${drr_slab_version_line}")
 # The features this build holds (DRR_WITH_*), as the package states them: lower-case names.
 set(DRR_PACKAGE_FEATURES "")
-foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+foreach(feature IN LISTS DRR_FEATURES)
   if(DRR_WITH_${feature})
     string(TOLOWER ${feature} name)
     list(APPEND DRR_PACKAGE_FEATURES ${name})
@@ -18,6 +19,8 @@ install(TARGETS drr EXPORT drrTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES include/drr/drr.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/drr)
+# Apache-2.0 asks whoever passes the library on to pass its licence on too.
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 set(drr_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/drr)
 install(EXPORT drrTargets NAMESPACE drr:: DESTINATION ${drr_cmake_dir})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Host tools: file formats, phantoms and the command-line programs. They may allocate, do I/O
 # and throw; they reach the core only through drr.h.
 find_package(TIFF REQUIRED)
@@ -9,13 +10,13 @@ find_package(nlohmann_json 3 REQUIRED)
 # --- file formats (host_tools/io) ---
 add_subdirectory(io)
 
-# --- phantoms (host_tools/phantom): added by the root CMakeLists.txt, for drr-timing too ---
+# --- phantoms and the machine line: the firmware layer's (firmware_api/phantom, firmware_api/tools) ---
 
 # --- programs ---
-add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/image_error.cpp common/progress.cpp common/register_setup.cpp common/scene.cpp
+add_library(drr_tool_common STATIC common/ct_input.cpp common/parse.cpp common/image_error.cpp common/pose_error.cpp common/progress.cpp common/radiograph_model.cpp common/register_setup.cpp common/scene.cpp
   common/session.cpp common/slab_build.cpp common/slab_file.cpp)
 target_include_directories(drr_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drr_tool_common PUBLIC drr::drr drr_io drr_phantom PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(drr_tool_common PUBLIC drr::drr drr_io drr_phantom drr_machine PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(drr-render drr_render.cpp)
 target_link_libraries(drr-render PRIVATE drr_tool_common CLI11::CLI11)
@@ -29,16 +30,21 @@ target_link_libraries(drr-slab PRIVATE drr_tool_common CLI11::CLI11)
 add_executable(drr-register drr_register.cpp)
 target_link_libraries(drr-register PRIVATE drr_tool_common CLI11::CLI11)
 
-add_executable(drr-register-bench drr_register_bench.cpp bench/machine.cpp report/svg_plot.cpp)
+add_executable(drr-register-bench drr_register_bench.cpp report/svg_plot.cpp)
 target_include_directories(drr-register-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-register-bench PRIVATE drr_tool_common CLI11::CLI11)
 
-add_executable(drr-sweep drr_sweep.cpp bench/machine.cpp report/svg_plot.cpp)
+add_executable(drr-capture-range drr_capture_range.cpp report/svg_plot.cpp)
+target_include_directories(drr-capture-range PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(drr-capture-range PRIVATE drr_tool_common CLI11::CLI11)
+
+add_executable(drr-sweep drr_sweep.cpp report/svg_plot.cpp)
 target_include_directories(drr-sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-sweep PRIVATE drr_tool_common CLI11::CLI11)
 
-add_executable(drr-bench drr_bench.cpp bench/machine.cpp bench/plastimatch_peer.cpp)
+add_executable(drr-bench drr_bench.cpp bench/plastimatch_peer.cpp)
 target_include_directories(drr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-bench PRIVATE drr_tool_common CLI11::CLI11)
 
-install(TARGETS drr-render drr-phantom drr-slab drr-register drr-register-bench drr-sweep drr-bench RUNTIME DESTINATION bin)
+install(TARGETS drr-render drr-phantom drr-slab drr-register drr-register-bench drr-capture-range drr-sweep drr-bench
+  RUNTIME DESTINATION bin)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-bench: ms per DRR of each method and thread count on the reference setup (256^3 CT at
 // 2 mm, 512^2 detector of 400 mm, SAD 1000, SID 1500, 8 gantry angles), optionally next to
 // Plastimatch's `drr` on the same volume, geometry and threads. Prints Markdown tables.
@@ -12,12 +13,13 @@
 
 #include <CLI/CLI.hpp>
 
-#include "bench/machine.hpp"
 #include "bench/plastimatch_peer.hpp"
 #include "common/ct_input.hpp"
 #include "common/median.hpp"
 #include "common/parse.hpp"
 #include "common/session.hpp"
+#include "common/tool_main.hpp"
+#include "tools/machine.hpp"
 
 namespace {
 
@@ -153,7 +155,7 @@ int run(const Options &o) {
     // Plastimatch ignores a MetaImage's direction matrix (PLASTIMATCH.md): like for like needs none.
     if (!o.calibration.empty())
         throw std::invalid_argument("--plastimatch compares the linear formula: Plastimatch has no calibration curve");
-    if (ct.voxels.direction != drr::io::identity_matrix || ct.setup != PatientSetup::room)
+    if (ct.voxels.direction != drr::ct::identity_matrix || ct.setup != PatientSetup::room)
         throw std::invalid_argument(
             "--plastimatch needs a CT whose voxel axes are the room's: Plastimatch ignores "
             "direction matrices and patient setups");
@@ -229,11 +231,5 @@ int main(int argc, char **argv) {
         ->check(CLI::Range(1, 1000));
     app.add_flag("--plastimatch", o.plastimatch, "also run Plastimatch's drr (needs --ct) and compare images");
     app.add_option("--work-dir", o.work_dir, "folder for Plastimatch's output files");
-    CLI11_PARSE(app, argc, argv);
-    try {
-        return run(o);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "drr-bench: %s\n", e.what());
-        return 1;
-    }
+    return drr::tools::parse_and_run(app, argc, argv, "drr-bench", [&] { return run(o); });
 }

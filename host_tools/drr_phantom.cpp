@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-phantom: writes the embedded default CT (a synthetic chest in HU) or an analytic test
 // phantom as MetaImage.
 #include <array>
@@ -6,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/parse.hpp"
+#include "common/tool_main.hpp"
 #include "io/metaimage.hpp"
 #include "phantom/box.hpp"
 #include "phantom/torso.hpp"
@@ -39,7 +41,7 @@ int run(const Options &o) {
     using namespace drr;
     const std::array<int, 3> dims = to_ints(tools::parse_triple(o.dims, "--dims"), "--dims");
     const std::array<double, 3> spacing = tools::parse_triple(o.spacing, "--spacing");
-    io::Volume volume;
+    ct::Volume volume;
     if (o.kind == "torso") {
         volume = phantom::make_torso(dims, spacing);
     } else if (o.kind == "smooth") {
@@ -52,7 +54,7 @@ int run(const Options &o) {
         if (!o.origin.empty()) origin = tools::parse_triple(o.origin, "--origin");
         volume = phantom::make_box_phantom(dims, spacing, origin, to_ints(tools::parse_triple(o.box_lo, "--box-lo"), "--box-lo"),
                                            to_ints(tools::parse_triple(o.box_hi, "--box-hi"), "--box-hi"), o.value,
-                                           o.type == "short" ? io::VoxelKind::i16 : io::VoxelKind::f32, o.background);
+                                           o.type == "short" ? ct::VoxelKind::i16 : ct::VoxelKind::f32, o.background);
     } else {
         throw std::invalid_argument("--kind must be torso, box or smooth");
     }
@@ -81,11 +83,5 @@ int main(int argc, char **argv) {
     app.add_option("--type", o.type, "box: short or float voxels")->capture_default_str();
     app.add_flag("--compress", o.compress, "zlib-compress the voxel data");
     app.add_option("-o,--output", o.output, "output .mha (or .mhd + .raw)")->required();
-    CLI11_PARSE(app, argc, argv);
-    try {
-        return run(o);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "drr-phantom: %s\n", e.what());
-        return 1;
-    }
+    return drr::tools::parse_and_run(app, argc, argv, "drr-phantom", [&] { return run(o); });
 }

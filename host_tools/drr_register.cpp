@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-register: the pose of a CT that makes its DRRs match given radiographs (one per view of the
 // scene), found by drr_register(); prints the correction from the start pose.
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include "common/scene.hpp"
 #include "common/session.hpp"
 #include "common/slab_file.hpp"
+#include "common/tool_main.hpp"
 #include "io/tiff.hpp"
 
 namespace {
@@ -157,11 +159,5 @@ int main(int argc, char **argv) {
     app.add_option("--max-seconds", o.max_seconds, "wall-time budget (0: none)")->capture_default_str();
     app.add_option("--threads", o.threads, "worker threads (default: the scene's)")->check(CLI::Range(1, 256));
     app.add_flag("--json", o.json, "print the result as one JSON object");
-    CLI11_PARSE(app, argc, argv);
-    try {
-        return run(o);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "drr-register: %s\n", e.what());
-        return 1;
-    }
+    return drr::tools::parse_and_run(app, argc, argv, "drr-register", [&] { return run(o); });
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-register-bench: the accuracy of registration against its run time. Trials with ground-truth
 // poses drawn from the search space; radiographs simulated from the truth with Siddon and made
 // realistic (exponential attenuation to intensity, a smooth gain field and scatter, Poisson
@@ -17,16 +18,19 @@
 
 #include <CLI/CLI.hpp>
 
-#include "bench/machine.hpp"
 #include "common/median.hpp"
 #include "common/parse.hpp"
+#include "common/pose_error.hpp"
 #include "common/progress.hpp"
+#include "common/radiograph_model.hpp"
 #include "common/register_setup.hpp"
 #include "common/scene.hpp"
 #include "common/session.hpp"
 #include "common/slab_build.hpp"
 #include "common/slab_file.hpp"
+#include "common/tool_main.hpp"
 #include "report/svg_plot.hpp"
+#include "tools/machine.hpp"
 
 namespace {
 
@@ -53,86 +57,6 @@ struct Options {
     unsigned seed = 7;
     std::string csv, svg, markdown, cases;
 };
-
-// The benchmark's scene: two oblique imagers at +-45 degrees, 256^2 pixels of 400/256 mm,
-// SAD 1000, SID 1500, the torso phantom, +-5 degrees and +-10 mm; slabs of 10 mm / 1 mm in u16.
-Scene two_view_scene() {
-    Scene scene = default_scene();
-    scene.views.clear();
-    for (double gantry : {-45.0, 45.0}) {
-        drr_view view;
-        check(drr_view_from_gantry(1000.0, 1500.0, gantry, 256, 256, 400.0 / 256.0, &view), "drr_view_from_gantry");
-        scene.views.push_back(view);
-    }
-    scene.slab.image_mm = 1.0;
-    return scene;
-}
-
-// R = Rz Ry Rx (degrees), as drr.h defines the pose.
-std::array<std::array<double, 3>, 3> rotation(const drr_pose &p) {
-    const double d = M_PI / 180.0;
-    const double cx = std::cos(p.rx_deg * d), sx = std::sin(p.rx_deg * d), cy = std::cos(p.ry_deg * d),
-                 sy = std::sin(p.ry_deg * d), cz = std::cos(p.rz_deg * d), sz = std::sin(p.rz_deg * d);
-    return {{{cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx},
-             {sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx},
-             {-sy, cy * sx, cy * cx}}};
-}
-
-// x_room = R (x_ct - c) + t.
-std::array<double, 3> to_room(const drr_pose &p, const std::array<double, 3> &x, const std::array<double, 3> &c) {
-    const auto r = rotation(p);
-    const double t[3] = {p.tx_mm, p.ty_mm, p.tz_mm};
-    std::array<double, 3> out{};
-    for (int i = 0; i < 3; ++i) {
-        out[i] = t[i];
-        for (int j = 0; j < 3; ++j) out[i] += r[i][j] * (x[j] - c[j]);
-    }
-    return out;
-}
-
-// Targets spread through the middle of the CT: a 5 x 5 x 5 grid over its central 60%.
-std::vector<std::array<double, 3>> target_points(const CtInput &ct) {
-    std::vector<std::array<double, 3>> points;
-    const auto &v = ct.voxels;
-    for (int k = 0; k < 5; ++k)
-        for (int j = 0; j < 5; ++j)
-            for (int i = 0; i < 5; ++i) {
-                const int index[3] = {i, j, k};
-                std::array<double, 3> at{};
-                for (int a = 0; a < 3; ++a) at[a] = (0.2 + 0.15 * index[a]) * double(v.dims[a] - 1);
-                points.push_back(ct.voxel_point(at));
-            }
-    return points;
-}
-
-double mtre(const drr_pose &found, const drr_pose &truth, const std::vector<std::array<double, 3>> &points,
-            const std::array<double, 3> &iso) {
-    double sum = 0.0;
-    for (const auto &p : points) {
-        const auto a = to_room(found, p, iso), b = to_room(truth, p, iso);
-        sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-    }
-    return sum / double(points.size());
-}
-
-// A radiograph of line integrals `p` as a detector gives it: relative intensity exp(-p) times a
-// smooth gain field plus smooth scatter, Poisson counts of `photons` per unattenuated pixel, and
-// the detector's log signal in its own units (1000 per unit of line integral, offset 50).
-std::vector<float> simulate_radiograph(const std::vector<float> &p, int cols, int rows, double photons,
-                                       std::mt19937_64 &random) {
-    std::vector<float> out(p.size());
-    for (int b = 0; b < rows; ++b)
-        for (int a = 0; a < cols; ++a) {
-            const double u = (a + 0.5) / cols, v = (b + 0.5) / rows;
-            const double gain = 1.0 + 0.08 * std::cos(2.0 * M_PI * (0.7 * u + 0.1)) * std::cos(M_PI * v);
-            const double scatter = 0.03 * std::exp(-((u - 0.5) * (u - 0.5) + (v - 0.45) * (v - 0.45)) / 0.1);
-            const std::size_t at = std::size_t(b) * cols + a;
-            const double intensity = std::exp(-double(p[at])) * gain + scatter;
-            const double counts = std::max(1.0, double(std::poisson_distribution<long>(photons * intensity)(random)));
-            out[at] = float(1000.0 * -std::log(counts / photons) + 50.0);
-        }
-    return out;
-}
 
 // A polychromatic beam: four energy bins of a filtered 120 kV spectrum (fluence weights w), each
 // attenuated relative to the effective energy the CT's mu holds for (60 keV) as water is
@@ -216,13 +140,6 @@ struct Row {
     double weak_rate = 0;  // trials whose result named a weakly constrained parameter
 };
 
-double percentile(std::vector<double> v, double q) {
-    std::sort(v.begin(), v.end());
-    const double at = q * double(v.size() - 1);
-    const std::size_t lo = std::size_t(std::floor(at)), hi = std::min(v.size() - 1, lo + 1);
-    return v[lo] + (at - double(lo)) * (v[hi] - v[lo]);
-}
-
 std::string arm_name(const Arm &arm) {
     return arm.method + ", " + arm.measure + ", " + arm.optimizer + ", " + std::to_string(arm.levels) +
            (arm.levels == 1 ? " level" : " levels") + (arm.views == 1 ? ", one view" : "") +
@@ -231,7 +148,7 @@ std::string arm_name(const Arm &arm) {
 
 // Registers every trial of one arm from the identity pose; one line per trial to `log` if given.
 Row run_arm(const Arm &arm, const Scene &scene, Session &session, const std::vector<Trial> &cases,
-            const std::vector<std::array<double, 3>> &points, const std::array<double, 3> &isocenter,
+            const std::vector<Point3> &points, const std::array<double, 3> &isocenter,
             int max_evaluations, const drr_view_output &correction, std::ofstream *log) {
     // A polychromatic arm's DRRs: with or without the correction; else the scene's own outputs.
     for (int v = 0; v < int(scene.views.size()); ++v)
@@ -351,10 +268,10 @@ void write_plot(const std::string &path, const std::vector<Row> &rows) {
 }
 
 int run(const Options &o) {
-    const Scene scene = o.scene.empty() ? two_view_scene() : load_scene(o.scene);
+    const Scene scene = o.scene.empty() ? registration_bench_scene() : load_scene(o.scene);
     const int views = int(scene.views.size());
     SlabBuilder builder(scene, scene.threads);
-    const std::vector<std::array<double, 3>> points = target_points(builder.ct);
+    const std::vector<Point3> points = target_points(builder.ct);
 
     // Ground truth and radiographs, the same for every method and measure.
     std::mt19937_64 random(o.seed);
@@ -450,16 +367,7 @@ int run(const Options &o) {
         const bool raycast = method != DRR_METHOD_LIGHTFIELD;
         // Light field: the scene's slabs, built here in memory.
         std::vector<SlabBlob> slabs;
-        if (!raycast)
-            for (int v = 0; v < views; ++v) {
-                drr_slab_info info = builder.plan(v);
-                const std::uint64_t slices = std::uint64_t(info.u.count) * std::uint64_t(info.v.count);
-                Progress progress("slab of view " + std::to_string(v), slices, "slices");
-                const std::vector<float> samples = build_slices(builder, info, 0, slices, &progress);
-                progress.finish();
-                const std::vector<unsigned char> payload = encode_payload(samples, &info);
-                slabs.push_back(make_slab_blob(info, payload.data()));
-            }
+        if (!raycast) slabs = build_scene_slabs(builder);
         Session session(register_config(scene, method, 0));
         session.set_volume(builder.ct.volume, builder.isocenter.data());
         for (int v = 0; v < views; ++v) session.set_view(v, scene.views[std::size_t(v)]);
@@ -551,11 +459,5 @@ int main(int argc, char **argv) {
     app.add_option("--svg", o.svg, "also write the plot (SVG)");
     app.add_option("--markdown", o.markdown, "also write the table to this file");
     app.add_option("--cases", o.cases, "also write every registration (truth, found, mTRE, time, outcome) as CSV");
-    CLI11_PARSE(app, argc, argv);
-    try {
-        return run(o);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "drr-register-bench: %s\n", e.what());
-        return 1;
-    }
+    return drr::tools::parse_and_run(app, argc, argv, "drr-register-bench", [&] { return run(o); });
 }

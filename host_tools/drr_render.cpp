@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-render: one DRR of a CT (or of the embedded default phantom) to a float TIFF, with an
 // optional preview a person can look at.
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include "common/scene.hpp"
 #include "common/session.hpp"
 #include "common/slab_file.hpp"
+#include "common/tool_main.hpp"
 #include "io/preview.hpp"
 #include "io/tiff.hpp"
 
@@ -141,9 +143,9 @@ int main(int argc, char **argv) {
     Options o;
     CLI::App app{
         "drr-render: a Digitally Reconstructed Radiograph of a CT, written as a 32-bit float TIFF of "
-        "line integrals (dimensionless). Lengths in mm, angles in degrees; frames as in README.md."};
+        "line integrals (dimensionless). Lengths in mm, angles in degrees; frames as in docs/conventions.md."};
     auto *scene = app.add_option("--scene", o.scene,
-                                 "scene file (JSON, see README.md): CT, isocentre, views, "
+                                 "scene file (JSON, see docs/tools.md): CT, isocentre, views, "
                                  "slab; excludes the CT and geometry options below")
                       ->check(CLI::ExistingFile);
     app.add_option("--view", o.view, "view of the scene to render")->capture_default_str();
@@ -201,11 +203,5 @@ int main(int argc, char **argv) {
         ->capture_default_str()
         ->check(CLI::Range(1, 100000));
     for (CLI::Option *option : scene_options) scene->excludes(option);
-    CLI11_PARSE(app, argc, argv);
-    try {
-        return run(o, threads->count() > 0);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "drr-render: %s\n", e.what());
-        return 1;
-    }
+    return drr::tools::parse_and_run(app, argc, argv, "drr-render", [&] { return run(o, threads->count() > 0); });
 }

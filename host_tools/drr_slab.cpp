@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-slab: builds the light slab of every view of a scene (offline, on the host), prints a
 // slab file's header, or merges the shards of a build spread over several machines.
 #include <cinttypes>
@@ -14,6 +15,7 @@
 #include "common/session.hpp"
 #include "common/slab_build.hpp"
 #include "common/slab_file.hpp"
+#include "common/tool_main.hpp"
 
 namespace {
 
@@ -189,7 +191,7 @@ int main(int argc, char **argv) {
     CLI::App app{
         "drr-slab: builds the light slab of each view of a scene with exact (Siddon) ray casting; the same "
         "file bytes for any thread count. Prints the planned sizes first."};
-    app.add_option("--scene", o.scene, "scene file (JSON, see README.md); without it, the default scene")
+    app.add_option("--scene", o.scene, "scene file (JSON, see docs/tools.md); without it, the default scene")
         ->check(CLI::ExistingFile);
     app.add_option("-o,--out", o.out, "slab path, {view} replaced by the view index (default: the scene's slab.file)");
     app.add_option("--threads", o.threads, "worker threads (default: the scene's)")->check(CLI::Range(1, 256));
@@ -199,11 +201,5 @@ int main(int argc, char **argv) {
     app.add_option("--info", o.info, "print the header of this slab file and exit")->check(CLI::ExistingFile);
     app.add_flag("--merge", o.merge, "merge the shard files given after the options into --out (the scene is in them)");
     app.add_option("shards", o.shard_files, "shard files, with --merge");
-    CLI11_PARSE(app, argc, argv);
-    try {
-        return run(o);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "drr-slab: %s\n", e.what());
-        return 1;
-    }
+    return drr::tools::parse_and_run(app, argc, argv, "drr-slab", [&] { return run(o); });
 }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-sweep: the error-against-run-time report. For a scene's view, a sweep of slab samplings and
 // value types: slab bytes, build time, light-field ms per DRR and error against the exact
 // (Siddon) DRR at random poses inside the search space, with the Siddon and trilinear points
@@ -11,7 +12,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "bench/machine.hpp"
 #include "common/image_error.hpp"
 #include "common/median.hpp"
 #include "common/parse.hpp"
@@ -19,7 +19,9 @@
 #include "common/session.hpp"
 #include "common/slab_build.hpp"
 #include "common/slab_file.hpp"
+#include "common/tool_main.hpp"
 #include "report/svg_plot.hpp"
+#include "tools/machine.hpp"
 
 namespace {
 
@@ -326,11 +328,5 @@ int main(int argc, char **argv) {
     app.add_option("--csv", o.csv, "also write the rows as CSV");
     app.add_option("--svg", o.svg, "also write the plot of error against time (SVG)");
     app.add_option("--markdown", o.markdown, "also write the Markdown table to this file");
-    CLI11_PARSE(app, argc, argv);
-    try {
-        return run(o);
-    } catch (const std::exception &e) {
-        std::fprintf(stderr, "drr-sweep: %s\n", e.what());
-        return 1;
-    }
+    return drr::tools::parse_and_run(app, argc, argv, "drr-sweep", [&] { return run(o); });
 }

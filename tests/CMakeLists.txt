@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(doctest REQUIRED)
 include(doctest)
 
@@ -33,31 +34,27 @@ endif()
 if(core_tests)
   drr_add_test(test_core SOURCES ${core_tests} LIBS drr_core)
 endif()
-drr_add_test(test_api SOURCES test_api.cpp test_calibration.cpp test_direction.cpp test_errors.cpp test_view_output.cpp test_features.cpp test_register.cpp test_slab_format.cpp
+drr_add_test(test_api SOURCES test_api.cpp test_calibration.cpp test_direction.cpp test_errors.cpp test_view_output.cpp test_features.cpp test_register.cpp test_register_stages.cpp test_slab_format.cpp
   test_slab_render.cpp test_stiff_render.cpp LIBS drr::drr)
-# What test_features.cpp expects drr_compiled_features() to say: this build's DRR_WITH_* options.
+# What test_features.cpp expects drr_compiled_features() to say: this build's DRR_WITH_* options,
+# as the bits lib/features.cmake gives them.
 set(expected_features 0)
-set(feature_bit_SIDDON 1)
-set(feature_bit_TRILINEAR 2)
-set(feature_bit_LIGHTFIELD 4)
-set(feature_bit_REGISTRATION 8)
-foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+set(feature_options "")
+foreach(feature IN LISTS DRR_FEATURES)
   if(DRR_WITH_${feature})
-    math(EXPR expected_features "${expected_features} | ${feature_bit_${feature}}")
+    math(EXPR expected_features "${expected_features} | ${DRR_FEATURE_BIT_${feature}}")
   endif()
+  list(APPEND feature_options -DWITH_${feature}=${DRR_WITH_${feature}})
 endforeach()
-target_compile_definitions(test_api PRIVATE DRR_EXPECTED_FEATURES=${expected_features}u)
+# On that one file alone, so that the other test files compile alike in every trimmed build
+# (toolchain/build.sh's ccache then compiles them once).
+set_source_files_properties(test_features.cpp PROPERTIES COMPILE_DEFINITIONS DRR_EXPECTED_FEATURES=${expected_features}u)
 
 # The library holds the code of exactly the features it was built with: each feature file's object
-# and marker function are in libdrr iff its DRR_WITH_* option is on (feature_symbols.cmake, with nm).
-set(feature_sources_args "")
-foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
-  get_target_property(sources drr_core DRR_FEATURE_SOURCES_${feature})
-  string(REPLACE ";" "|" sources "${sources}")
-  list(APPEND feature_sources_args -DWITH_${feature}=${DRR_WITH_${feature}} "-DSOURCES_${feature}=${sources}")
-endforeach()
+# and marker function are in libdrr iff its DRR_WITH_* option is on (feature_symbols.cmake, with nm,
+# reading the feature-to-file map from lib/features.cmake).
 add_test(NAME feature_symbols COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:drr>
-  ${feature_sources_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/feature_symbols.cmake)
+  ${feature_options} -P ${CMAKE_CURRENT_SOURCE_DIR}/feature_symbols.cmake)
 if(NOT DRR_SANITIZE)
   drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
 endif()
@@ -79,8 +76,10 @@ if(DRR_BUILD_HOST_TOOLS)
     DRR_SWEEP_EXE="$<TARGET_FILE:drr-sweep>"
     DRR_REGISTER_EXE="$<TARGET_FILE:drr-register>"
     DRR_REGISTER_BENCH_EXE="$<TARGET_FILE:drr-register-bench>"
+    DRR_CAPTURE_RANGE_EXE="$<TARGET_FILE:drr-capture-range>"
     DRR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(test_cli drr-phantom drr-render drr-bench drr-slab drr-sweep drr-register drr-register-bench)
+  add_dependencies(test_cli drr-phantom drr-render drr-bench drr-slab drr-sweep drr-register drr-register-bench
+  drr-capture-range)
 endif()
 
 # Fuzz targets and the replay of their corpora (tests/fuzz).
@@ -114,9 +113,9 @@ if(TARGET drr-timing)
   if(NOT DRR_WITH_REGISTRATION)
     drr_timing_test(timing_no_registration EXIT 2 ARGS --registrations 1)
   endif()
-  foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD)
+  foreach(feature IN LISTS DRR_FEATURES)
     string(TOLOWER ${feature} method)
-    if(NOT DRR_WITH_${feature})
+    if(DRR_FEATURE_RENDERS_${feature} AND NOT DRR_WITH_${feature})
       drr_timing_test(timing_no_${method} EXIT 2 ARGS --method ${method} --registrations 0)
     endif()
   endforeach()

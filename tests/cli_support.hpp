@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Running the command-line tools from a test: their paths (CMake passes them), a command's exit
 // code and output, and a scratch folder removed afterwards.
@@ -43,6 +44,7 @@ inline const std::string slab_tool = DRR_SLAB_EXE;
 inline const std::string sweep_tool = DRR_SWEEP_EXE;
 inline const std::string register_tool = DRR_REGISTER_EXE;
 inline const std::string register_bench_tool = DRR_REGISTER_BENCH_EXE;
+inline const std::string capture_range_tool = DRR_CAPTURE_RANGE_EXE;
 inline const std::string source_dir = DRR_SOURCE_DIR;
 
 }  // namespace drr::test

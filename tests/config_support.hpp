@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A drr_config with the fields every test and fuzz target sets (the rest zero): one place, free
 // of doctest so that the fuzz targets can use it too.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // DICOM CT slices written by the tests themselves with DCMTK (the library the host tools read
 // them with): one file per slice, CT Image Storage, 16-bit signed stored values, rescaled to HU
@@ -13,7 +14,7 @@
 #include <dcmtk/dcmdata/dcfilefo.h>
 #include <dcmtk/dcmdata/dcuid.h>
 
-#include "io/volume.hpp"
+#include "phantom/ct_volume.hpp"
 
 namespace drr::test {
 
@@ -44,7 +45,7 @@ inline std::string decimal_string(const double *values, int count) {
 
 // Slice k of an int16 HU volume (axial, i along a row), stored as HU + 1024 with intercept -1024,
 // as scanners store them.
-inline DicomSlice ct_slice(const io::Volume &v, int k) {
+inline DicomSlice ct_slice(const ct::Volume &v, int k) {
     DicomSlice s;
     s.position = {v.origin_mm[0], v.origin_mm[1], v.origin_mm[2] + k * v.spacing_mm[2]};
     s.pixel_spacing = {v.spacing_mm[1], v.spacing_mm[0]};

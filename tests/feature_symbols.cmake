@@ -1,28 +1,29 @@
+# SPDX-License-Identifier: Apache-2.0
 # Checks that libdrr holds the code of exactly the features it was built with (ctest
-# feature_symbols). For each feature, every one of its source files (lib/CMakeLists.txt,
-# drr_feature_sources_<FEATURE>) has a marker: a function that only that file defines. A marker is
-# in the library's symbol table (nm -C) exactly when DRR_WITH_<FEATURE> is on, and in a static
-# library so is the file's object. A feature file without a marker here fails the test, so a new
-# file cannot slip in unchecked; a renamed function fails the full build's run.
-# Usage: cmake -DNM=nm -DLIBRARY=libdrr.a -DWITH_SIDDON=ON|OFF ... -DSOURCES_SIDDON=a.cpp|b.cpp ...
-#        -P feature_symbols.cmake
-set(marker_siddon.cpp "drr::siddon_line_integral(")
-set(marker_siddon_image.cpp "drr::siddon_image_row(")
-set(marker_siddon_packet.cpp "drr::siddon_packet_read(")
-set(marker_trilinear.cpp "drr::trilinear_line_integral(")
-set(marker_trilinear_avx2.cpp "drr::trilinear_detail::avx2_kernel_available(")
-set(marker_trilinear_packet.cpp "drr::prepare_trilinear_fan(")
-set(marker_checksum.cpp "drr::checksum64(")
-set(marker_context_slab.cpp "drr::Context::plan_lightfield(")
-set(marker_ct_fingerprint.cpp "drr::ct_fingerprint(drr::VoxelGrid")
-set(marker_lightfield.cpp "drr::lightfield_row(")
-set(marker_lightfield_avx2.cpp "drr::lightfield_detail::avx2_kernel_available(")
-set(marker_slab_geometry.cpp "drr::plan_slab_geometry(")
-set(marker_slab_header.cpp "drr::check_slab_header(")
-set(marker_slab_values.cpp "drr::slab_values_valid(")
-set(marker_binning.cpp "drr::bin_image(")
-set(marker_context_register.cpp "drr::check_register_params(")
-set(marker_similarity.cpp "drr::similarity(")
+# feature_symbols). The feature-to-file map is the tree's (lib/features.cmake): each feature
+# folder's feature.cmake lists its source files, each with a marker, a function that only that
+# file defines. A marker is in the library's symbol table (nm -C) exactly when DRR_WITH_<FEATURE>
+# is on, and in a static library so is the file's object. A feature file listed without a marker
+# fails at configure time, so a new file cannot slip in unchecked; a renamed function fails the
+# full build's run.
+# Usage: cmake -DNM=nm -DLIBRARY=libdrr.a -DWITH_SIDDON=ON|OFF ... -P feature_symbols.cmake
+cmake_policy(VERSION 3.25)
+include(${CMAKE_CURRENT_LIST_DIR}/../lib/features.cmake)
+
+# Every source file of a folder is in the map: one left out of feature.cmake would be built by no
+# option (or, in drr/common, by every build without being listed there).
+set(failures 0)
+set(listed ${DRR_COMMON_SOURCES})
+foreach(feature IN LISTS DRR_FEATURES)
+  list(APPEND listed ${DRR_FEATURE_SOURCES_${feature}} ${DRR_FEATURE_OFF_${feature}})
+endforeach()
+file(GLOB_RECURSE in_tree RELATIVE ${drr_features_dir} ${drr_features_dir}/drr/*.cpp)
+foreach(source IN LISTS in_tree)
+  if(NOT source IN_LIST listed)
+    message(SEND_ERROR "lib/${source} is in no folder's sources (lib/features.cmake)")
+    math(EXPR failures "${failures} + 1")
+  endif()
+endforeach()
 
 execute_process(COMMAND ${NM} -C --defined-only ${LIBRARY} OUTPUT_VARIABLE symbols RESULT_VARIABLE nm_status
                 ERROR_VARIABLE nm_errors)
@@ -34,22 +35,15 @@ if(LIBRARY MATCHES "\\.a$")
   set(archive ON)  # nm names each object of an archive: "file.cpp.o:"
 endif()
 
-set(failures 0)
-foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
+foreach(feature IN LISTS DRR_FEATURES)
   set(failures_before ${failures})
-  string(REPLACE "|" ";" sources "${SOURCES_${feature}}")
-  if(NOT sources)
-    message(SEND_ERROR "no source files given for ${feature}")
-    math(EXPR failures "${failures} + 1")
-  endif()
-  foreach(source IN LISTS sources)
+  set(sources ${DRR_FEATURE_SOURCES_${feature}})
+  list(LENGTH sources count)
+  math(EXPR last "${count} - 1")
+  foreach(index RANGE 0 ${last})
+    list(GET sources ${index} source)
+    list(GET DRR_FEATURE_MARKERS_${feature} ${index} marker)
     get_filename_component(file "${source}" NAME)
-    set(marker "${marker_${file}}")
-    if(NOT marker)
-      message(SEND_ERROR "${feature}: ${file} has no marker in feature_symbols.cmake")
-      math(EXPR failures "${failures} + 1")
-      continue()
-    endif()
     string(FIND "${symbols}" "${marker}" at)
     set(found ON)
     if(at EQUAL -1)
@@ -73,7 +67,6 @@ foreach(feature IN ITEMS SIDDON TRILINEAR LIGHTFIELD REGISTRATION)
       math(EXPR failures "${failures} + 1")
     endif()
   endforeach()
-  list(LENGTH sources count)
   if(NOT failures EQUAL failures_before)
     message(STATUS "${feature}: wrong (see above)")
   elseif(WITH_${feature})

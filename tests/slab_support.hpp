@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Helpers for the light-field tests that drive the library through drr.h alone
 // (test_slab_format.cpp, test_slab_render.cpp): one small scene, slabs built as drr-slab builds

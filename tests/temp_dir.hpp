@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A fresh folder per test case (and process: ctest runs test cases in parallel), removed at the end.
 #include <unistd.h>

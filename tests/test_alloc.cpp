@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // No call after drr_context_init allocates: this binary replaces malloc, calloc, realloc,
 // the aligned allocators and operator new, and counts every call made by any thread while
 // counting is on.
@@ -336,5 +337,72 @@ TEST_CASE("After init, registration allocates nothing: every measure, optimizer 
         });
         CHECK_MESSAGE(calls == 0, threads, " threads: ", calls, " heap calls after init");
         std::free(memory);
+    }
+}
+
+TEST_CASE("After init, a light-field registration from a start beyond its slabs allocates nothing (the coarse stage)" *
+          needs(DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD | DRR_FEATURE_REGISTRATION)) {
+    const int n = 24, cols = 40, rows = 32;
+    const auto voxels = textured_phantom(n);
+    const drr_volume vol = describe_volume(n, 2.0, DRR_VOXEL_I16_HU, voxels.data());
+    const drr_search_space slab_space = {{-1, -1, -1, -2, -2, -2}, {1, 1, 1, 2, 2, 2}};
+    const drr_search_space wide_space = {{-8, -8, -8, -15, -15, -15}, {8, 8, 8, 15, 15, 15}};
+    for (int threads : {1, 2}) {
+        drr_config cfg =
+            make_config(threads, 2, cols, rows, DRR_FEATURE_SIDDON | DRR_FEATURE_LIGHTFIELD | DRR_FEATURE_REGISTRATION);
+        ContextMemory mem(cfg);
+        REQUIRE(drr_set_volume(mem.ctx, &vol, origin_point()) == DRR_OK);
+        std::vector<unsigned char *> owned;
+        std::vector<std::vector<float>> images(2, std::vector<float>(std::size_t(cols) * rows));
+        const drr_pose truth{0.5, -0.4, 0.3, 1.0, -0.8, 0.6};
+        for (int v = 0; v < 2; ++v) {
+            drr_view view;
+            REQUIRE(drr_view_from_gantry(300.0, 450.0, v == 0 ? -45.0 : 45.0, cols, rows, 3.0, &view) == DRR_OK);
+            REQUIRE(drr_set_view(mem.ctx, v, &view) == DRR_OK);
+            drr_slab_info info;
+            REQUIRE(drr_slab_plan(mem.ctx, v, &slab_space, 8.0, 2.0, DRR_SLAB_F32, &info) == DRR_OK);
+            const size_t blob_size = DRR_SLAB_HEADER_BYTES + info.payload_bytes;
+            auto *blob = static_cast<unsigned char *>(std::aligned_alloc(DRR_SLAB_ALIGNMENT, (blob_size + 63) / 64 * 64));
+            owned.push_back(blob);
+            float *payload = reinterpret_cast<float *>(blob + DRR_SLAB_HEADER_BYTES);
+            const size_t slice = size_t(info.s.count) * size_t(info.t.count);
+            for (int iu = 0; iu < info.u.count; ++iu)
+                for (int iv = 0; iv < info.v.count; ++iv)
+                    REQUIRE(drr_slab_render_slice(mem.ctx, &info, iu, iv,
+                                                  payload + (size_t(iu) * size_t(info.v.count) + size_t(iv)) * slice,
+                                                  slice) == DRR_OK);
+            REQUIRE(drr_slab_checksum(payload, info.payload_bytes, &info.payload_checksum) == DRR_OK);
+            REQUIRE(drr_slab_write_header(&info, blob, DRR_SLAB_HEADER_BYTES) == DRR_OK);
+            REQUIRE(drr_attach_slab(mem.ctx, v, blob, blob_size) == DRR_OK);
+            REQUIRE(drr_render(mem.ctx, v, DRR_METHOD_SIDDON, &truth, images[v].data(), images[v].size()) == DRR_OK);
+        }
+        const float *radiographs[2] = {images[0].data(), images[1].data()};
+        drr_register_params p;
+        std::memset(&p, 0, sizeof p);
+        p.struct_size = sizeof p;
+        p.measure = DRR_MEASURE_NCC;
+        p.method = DRR_METHOD_LIGHTFIELD;
+        p.views = 2;
+        p.search = slab_space;
+        for (int k = 0; k < 6; ++k) {
+            p.initial_step[k] = k < 3 ? 2.0 : 4.0;
+            p.final_step[k] = k < 3 ? 0.05 : 0.1;
+        }
+        p.optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
+        p.levels = 2;
+        p.firmness = 1;
+        p.max_evaluations = 2000;
+        p.coarse_method = DRR_METHOD_SIDDON;
+        p.coarse_search = wide_space;
+        p.coarse_max_evaluations = 1000;
+        const drr_pose far_start{-5.0, 4.0, 3.5, -8.0, 7.0, -6.5};  // every parameter outside the slabs
+        drr_register_result result;
+        const long calls = heap_calls_during([&] {
+            CHECK(drr_register(mem.ctx, radiographs, &p, &far_start, &result) == DRR_OK);
+            CHECK(result.stage_evaluations > 0);
+            CHECK(result.outcome == DRR_REGISTER_CONVERGED);
+        });
+        CHECK_MESSAGE(calls == 0, threads, " threads: ", calls, " heap calls after init");
+        for (unsigned char *blob : owned) std::free(blob);
     }
 }

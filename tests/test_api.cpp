@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The C API end to end: life cycle, determinism across thread counts, sizes.
 #include <doctest/doctest.h>
 

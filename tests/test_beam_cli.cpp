@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The clinic's beam through the tools: a calibration curve (a CSV given to drr-render, or a curve
 // in a scene file) replaces the linear formula, and a view's output (beam-hardening mapping,
 // intensity) maps every pixel, as the closed form says; mistakes are refused naming the point or key.

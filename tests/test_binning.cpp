@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // 2 x 2 binning for coarse-to-fine registration: the binned imager's pixel centres are the means
 // of the centres of the pixels they bin (even and odd sizes), and a binned image is the mean of
 // its four pixels, its mask their conjunction.
@@ -7,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/binning.hpp"
+#include "drr/registration/binning.hpp"
 
 using namespace drr;
 

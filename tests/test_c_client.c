@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* A controller's use of drr.h, compiled as C99: the whole life cycle on a water box, checked
  * against its closed-form line integral, then a light slab built, streamed into the context in
  * chunks and rendered from. Exit status 0 on success. */

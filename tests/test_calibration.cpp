@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A clinic's HU-to-attenuation curve (drr_volume.calibration): each HU gets the mu the curve says
 // (linear between points, constant beyond them) in ray casting and in slabs, the same as a float
 // CT of those mu, bit for bit for Siddon; held in the context, checked with exact statuses.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command-line tools end to end: a box phantom written by drr-phantom, rendered by
 // drr-render, its TIFF read back with libtiff and checked against the closed form; the light-field
 // tools (drr-slab, drr-render --method lightfield, drr-sweep) on a small scene file.
@@ -53,7 +54,7 @@ TEST_CASE("drr-phantom and drr-render: a water box gives mu_water times its thic
 TEST_CASE("drr-render --ct SERIES_FOLDER: a DICOM series renders as the same CT in MetaImage, bit for bit") {
     Workdir dir;
     // An asymmetric CT (soft tissue with a bone block off-centre), as MetaImage and as DICOM slices.
-    drr::io::Volume ct;
+    drr::ct::Volume ct;
     ct.dims = {24, 20, 16};
     ct.spacing_mm = {2.0, 1.5, 2.5};
     ct.origin_mm = {-23.0, -14.25, -18.75};
@@ -313,9 +314,9 @@ struct LightFieldScene {
 // max(0, 1 + NaN / 1000) is 0: a NaN voxel read as HU would silently become air.
 TEST_CASE("drr-render refuses a float CT with a NaN or infinite voxel, naming the file and the voxel") {
     Workdir dir;
-    drr::io::Volume ct;
+    drr::ct::Volume ct;
     ct.dims = {8, 8, 8};
-    ct.kind = drr::io::VoxelKind::f32;
+    ct.kind = drr::ct::VoxelKind::f32;
     ct.f32.assign(ct.voxel_count(), 0.5f);  // not whole numbers: read as HU they become mu, not int16
     ct.f32[3 + 8 * (4 + 8 * 5)] = std::nanf("");
     drr::io::write_metaimage(dir / "nan.mha", ct, false);
@@ -827,6 +828,53 @@ TEST_CASE("drr-register-bench --polychromatic registers without and with the bea
     const Result refused = run(register_bench_tool + " --scene " + two + " --corrections polynomial --trials 1");
     CHECK(refused.exit_code != 0);
     CHECK(mentions(refused, "corrects a polychromatic beam: add --polychromatic"));
+}
+
+TEST_CASE("drr-capture-range starts each registration in its slice of initial mTRE and bins the outcomes") {
+    LightFieldScene lf;
+    const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));
+    const Result bench = run(capture_range_tool + " --scene " + two +
+                             " --starts 4 --beyond-starts 2 --range-mm 8 --bin-mm 4 --beyond-mm 12 --measures ncc,gc"
+                             " --levels 1 --max-evaluations 300 --calibration-starts 2 --csv " +
+                             lf.dir / "bins.csv" + " --cases " + lf.dir / "cases.csv" + " --svg " + lf.dir / "c.svg");
+    REQUIRE_MESSAGE(bench.exit_code == 0, bench.output);
+    CHECK(mentions(bench, "| siddon | ncc | 6 |"));
+    CHECK(mentions(bench, "| siddon | gc | 6 |"));
+    CHECK(mentions(bench, "| method, measure | 0-4 mm | 4-8 mm | 8-12 mm |"));
+    // The bar each arm was given, from its two calibration registrations, and how many results doubted.
+    const std::vector<std::string> bar = captures(bench.output, "\\| siddon \\| ncc \\| 6 \\|[^\n]*\\| ([0-9.]+) \\| "
+                                                               "([0-9]+) of ([0-9]+) \\| ([0-9]+) of ([0-9]+) \\|");
+    REQUIRE(bar.size() == 5);
+    CHECK(std::stod(bar[0]) > 0.5);  // 0.95 times a noisy NCC near 1
+    CHECK(std::stoi(bar[2]) + std::stoi(bar[4]) == 6);
+    CHECK(mentions(bench, "min_similarity 0.95 times the median similarity of 2 registrations"));
+    // Start k of the n over [lo, hi) lies in the k-th of n equal slices: 0-2, 2-4, 4-6, 6-8 mm, then
+    // 8-10 and 10-12 mm beyond; every registration is a line of the cases.
+    std::istringstream cases(file_bytes(lf.dir / "cases.csv"));
+    std::string line;
+    std::getline(cases, line);
+    CHECK(line.rfind("method,measure,start,initial_mtre_mm,final_mtre_mm,", 0) == 0);
+    int lines = 0;
+    while (std::getline(cases, line)) {
+        std::istringstream fields(line);
+        std::string method, measure, start, initial;
+        std::getline(fields, method, ',');
+        std::getline(fields, measure, ',');
+        std::getline(fields, start, ',');
+        std::getline(fields, initial, ',');
+        const int k = std::stoi(start);
+        CAPTURE(line);
+        CHECK(std::stod(initial) >= 2.0 * k - 1e-6);
+        CHECK(std::stod(initial) <= 2.0 * (k + 1) + 1e-6);
+        ++lines;
+    }
+    CHECK(lines == 2 * 6);
+    const std::string bins = file_bytes(lf.dir / "bins.csv");
+    CHECK(std::count(bins.begin(), bins.end(), '\n') == 1 + 2 * 3);  // header, three bins per measure
+    CHECK(file_bytes(lf.dir / "c.svg").find("</svg>") != std::string::npos);
+    const Result refused = run(capture_range_tool + " --scene " + two + " --starts 2 --bin-mm 0");
+    CHECK(refused.exit_code != 0);
+    CHECK(mentions(refused, "positive --range-mm, --bin-mm"));
 }
 
 TEST_CASE("drr-register-bench reports every method and measure it ran, in Markdown and CSV") {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // DICOM CT series (host tools, io/dicom_series.hpp): series the tests write with DCMTK read back as
 // the volume the MetaImage path gives, sorted by position whatever the file names, rescaled to HU;
 // every kind of bad series refused with a message that names the problem.
@@ -17,6 +18,7 @@
 #include "temp_dir.hpp"
 
 using namespace drr::io;
+using namespace drr::ct;
 using drr::test::ct_slice;
 using drr::test::DicomSlice;
 using drr::test::TempDir;

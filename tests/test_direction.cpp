@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A volume's direction (drr_volume.direction): voxel axes turned or mirrored in the CT frame give
 // the line integrals of the CT where it lies, by closed form and by the same anatomy laid out
 // along the CT axes; the identity written out is the identity.

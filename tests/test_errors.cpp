@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Every bad input of DESIGN.md's error list gets its own status, and a failing call changes
 // neither its outputs nor the context.
 #include <doctest/doctest.h>

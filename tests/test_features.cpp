@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Feature-trimmed builds (CMake DRR_WITH_* options): the library says what it holds, refuses
 // configurations that ask for more, and answers every call of a feature it left out with
 // DRR_ERR_UNSUPPORTED, changing neither its outputs nor the context. In a full build the refusal

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Host file formats: MetaImage volumes (as ITK and Plastimatch write them), TIFF images, previews.
 #include <doctest/doctest.h>
 
@@ -26,6 +27,7 @@
 #include "temp_dir.hpp"
 
 using namespace drr::io;
+using namespace drr::ct;
 using drr::test::TempDir;
 namespace fs = std::filesystem;
 
@@ -352,7 +354,7 @@ TEST_CASE("MetaImage: header variants MetaIO accepts") {
     CHECK(reads(edit(pm_header, "ElementSpacing", "ElementSize = 1.5 2 3")).spacing_mm == std::array<double, 3>{1.5, 2, 3});
     CHECK(reads(edit(pm_header, "ElementSize", "ElementSize = 9 9 9")).spacing_mm == std::array<double, 3>{2, 2, 2});
     // Identity to rounding, and its synonyms; none is the identity.
-    const drr::io::Matrix3 identity = drr::io::identity_matrix;
+    const drr::ct::Matrix3 identity = drr::ct::identity_matrix;
     CHECK(reads(edit(pm_header, "TransformMatrix", "TransformMatrix = 1 0 0 0 0.99999999999999989 1e-9 0 0 1.0000001"))
               .direction == identity);
     reads(edit(pm_header, "TransformMatrix", "Orientation = 1 0 0 0 1 0 0 0 1"));
@@ -361,13 +363,13 @@ TEST_CASE("MetaImage: header variants MetaIO accepts") {
     // Any other orthonormal direction: three numbers per voxel axis (ITK's order), so the first
     // three are the i axis: here i along y, j along x (a mirror, determinant -1).
     CHECK(reads(edit(pm_header, "TransformMatrix", "TransformMatrix = 0 1 0 1 0 0 0 0 1")).direction ==
-          drr::io::Matrix3{0, 1, 0, 1, 0, 0, 0, 0, 1});
+          drr::ct::Matrix3{0, 1, 0, 1, 0, 0, 0, 0, 1});
     CHECK(reads(edit(pm_header, "TransformMatrix", "Rotation = 0 0 1 1 0 0 0 1 0")).direction ==
-          drr::io::Matrix3{0, 1, 0, 0, 0, 1, 1, 0, 0});
+          drr::ct::Matrix3{0, 1, 0, 0, 0, 1, 1, 0, 0});
     CHECK(reads(edit(pm_header, "TransformMatrix", "TransformMatrix = 1 0 0 0 1 0 0 0 -1")).direction ==
-          drr::io::Matrix3{1, 0, 0, 0, 1, 0, 0, 0, -1});
+          drr::ct::Matrix3{1, 0, 0, 0, 1, 0, 0, 0, -1});
     // Rounded cosines (printed with 4 digits) are made orthonormal.
-    const drr::io::Matrix3 d =
+    const drr::ct::Matrix3 d =
         reads(edit(pm_header, "TransformMatrix", "Orientation = 0.8944 -0.4472 0 0.4472 0.8944 0 0 0 1")).direction;
     CHECK(d[0] == doctest::Approx(0.8944).epsilon(1e-4));
     CHECK(d[3] == doctest::Approx(-0.4472).epsilon(1e-4));

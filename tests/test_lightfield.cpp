@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Light-field DRRs in the core: slab values, the two-plane mapping, coverage, and images against
 // Siddon. Slabs are built here as the slab builder builds them: each (u, v) slice rendered with
 // Siddon as a fan of rays from its focal sample.
@@ -8,10 +9,10 @@
 #include <random>
 #include <vector>
 
-#include "core/lightfield.hpp"
-#include "core/render.hpp"
-#include "core/slab_geometry.hpp"
-#include "core/slab_values.hpp"
+#include "drr/common/render.hpp"
+#include "drr/lightfield/lightfield.hpp"
+#include "drr/lightfield/slab_geometry.hpp"
+#include "drr/lightfield/slab_values.hpp"
 #include "test_support.hpp"
 
 using namespace drr;

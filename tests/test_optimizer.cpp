@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Both bounded searches (best-neighbour, Nelder-Mead) on functions with known minima: inside the
 // box, beyond a bound, with undefined regions and fixed parameters; budgets are never exceeded
 // and the path is deterministic.
@@ -7,9 +8,9 @@
 #include <functional>
 #include <vector>
 
-#include "core/firmness.hpp"
-#include "core/nelder_mead.hpp"
-#include "core/optimizer.hpp"
+#include "drr/registration/firmness.hpp"
+#include "drr/registration/nelder_mead.hpp"
+#include "drr/registration/optimizer.hpp"
 
 using namespace drr;
 

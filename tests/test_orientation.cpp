@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Patient orientation end to end. One asymmetric phantom, a bone block at the patient's left,
 // anterior and superior, is written by the tests as DICOM series (axial, coronal, oblique) and as
 // a MetaImage file with a direction matrix, for each patient setup; drr-render draws it at gantry
@@ -91,7 +92,7 @@ struct Grid {
         }
     }
     void write_metaimage(const std::string &path) const {
-        drr::io::Volume v;
+        drr::ct::Volume v;
         v.dims = dims;
         v.spacing_mm = spacing;
         v.origin_mm = origin;

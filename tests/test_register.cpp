@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr_register() through the C API: a known pose recovered from noise-free Siddon radiographs,
 // budgets kept, degenerate inputs and bad parameters reported, the same pose for any thread count.
 #include <doctest/doctest.h>

@@ -1,13 +1,15 @@
+// SPDX-License-Identifier: Apache-2.0
 // Exact ray casting against closed-form line integrals of box phantoms.
 #include <doctest/doctest.h>
 
 #include <cstring>
 #include <random>
 
-#include "core/context.hpp"
-#include "core/geometry.hpp"
-#include "core/raycast.hpp"
-#include "core/render.hpp"
+#include "drr/common/context.hpp"
+#include "drr/common/geometry.hpp"
+#include "drr/common/render.hpp"
+#include "drr/siddon/siddon.hpp"
+#include "drr/trilinear/trilinear.hpp"
 #include "test_support.hpp"
 
 using namespace drr;

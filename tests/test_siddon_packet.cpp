@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Siddon packet walk against the scalar walk: the same bits for every ray, whatever its
 // packet-mates, and no read outside the voxel buffer.
 #include <doctest/doctest.h>
@@ -8,11 +9,11 @@
 #include <cstring>
 #include <random>
 
-#include "core/geometry.hpp"
-#include "core/raycast.hpp"
-#include "core/render.hpp"
-#include "core/siddon_packet.hpp"
-#include "core/siddon_walk.hpp"
+#include "drr/common/geometry.hpp"
+#include "drr/common/render.hpp"
+#include "drr/siddon/siddon.hpp"
+#include "drr/siddon/siddon_packet.hpp"
+#include "drr/siddon/siddon_walk.hpp"
 #include "test_support.hpp"
 
 using namespace drr;

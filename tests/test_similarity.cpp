@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Similarity measures on cases with known answers: identical images, affine intensity changes,
 // shifts, masks, closed forms, undefined inputs, and the same bits for any thread count.
 #include <doctest/doctest.h>
@@ -8,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include "core/similarity.hpp"
+#include "drr/registration/similarity.hpp"
 
 using namespace drr;
 

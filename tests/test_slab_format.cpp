@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Slab headers and refusals through drr.h alone: the header round trip (every field back as
 // written, same bytes again), each bad header, blob or attach with its own status (leaving the
 // context and the slab attached before alone), the header-size byte, and the refusals of slice

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Light-field rendering through drr.h alone: slabs built as drr-slab builds them, attached
 // borrowed or loaded in chunks, rendered against Siddon and against each other (threads, value
 // types, a bytewise copy of the context); coverage of the search space, slabs detached by a new

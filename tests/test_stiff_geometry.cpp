@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stiff and extreme geometry for the exact walk (issue 5, part 1), each case against its closed
 // form: rays with zero direction components, along voxel faces and edges, through corners,
 // tangent to the volume, missing it by one ulp, starting or ending inside it; volumes of
@@ -13,7 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/raycast.hpp"
+#include "drr/siddon/siddon.hpp"
+#include "drr/trilinear/trilinear.hpp"
 #include "test_support.hpp"
 
 using namespace drr;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Stiff geometry through drr.h (issue 5, part 1): whole images of a box of tissue against a
 // double-precision reference, pixel by pixel, at gimbal lock (ry = +-90 degrees), with the source
 // inside the CT, with detector pixels whose rays run along voxel faces (the classic defect-line

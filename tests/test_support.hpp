@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Small helpers shared by the core tests: voxel grids in memory and closed-form chord lengths.
 #include <algorithm>
@@ -6,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/volume.hpp"
+#include "drr/common/volume.hpp"
 
 namespace drr::test {
 

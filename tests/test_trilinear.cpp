@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The trilinear packet kernel against the scalar reference, against Siddon on a smooth phantom,
 // against closed forms, and its invariances (packet-mates, thread count, clip box).
 #include <doctest/doctest.h>
@@ -7,11 +8,11 @@
 #include <random>
 #include <vector>
 
-#include "core/features.hpp"
-#include "core/geometry.hpp"
-#include "core/raycast.hpp"
-#include "core/render.hpp"
-#include "core/trilinear_packet.hpp"
+#include "drr/common/features.hpp"
+#include "drr/common/geometry.hpp"
+#include "drr/common/render.hpp"
+#include "drr/trilinear/trilinear.hpp"
+#include "drr/trilinear/trilinear_packet.hpp"
 #include "test_support.hpp"
 
 using namespace drr;

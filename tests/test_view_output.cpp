@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a view's pixels hold (drr_view_output): a beam-hardening mapping of the line integral,
 // polynomial or table, and the intensity scale * exp(-value), applied after ray casting and after
 // light-field interpolation exactly as the closed form says; slabs stay line integrals.

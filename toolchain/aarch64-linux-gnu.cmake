@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cross build for 64-bit Arm Linux with Debian's cross g++ (g++-aarch64-linux-gnu, with its
 # libgomp) and qemu-user, which runs the tests (ctest) and doctest's test discovery at build time.
 # Usage: cmake -S . -B build-aarch64 -DCMAKE_TOOLCHAIN_FILE=toolchain/aarch64-linux-gnu.cmake

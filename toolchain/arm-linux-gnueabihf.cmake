@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Cross build for 32-bit Arm Linux (ARMv7, hard float) with Debian's cross g++
 # (g++-arm-linux-gnueabihf, with its libgomp) and qemu-user, which runs the tests (ctest) and
 # doctest's test discovery at build time. Also the 32-bit check: size_t and pointers of 4 bytes.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # What every Debian cross build here shares, included by toolchain/<triple>.cmake after it has
 # set drr_cross_triple (the GNU triple of the cross g++) and drr_cross_qemu (the qemu-user
 # program that runs the target's binaries).

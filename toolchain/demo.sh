@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The main job on the embedded default phantom (a synthetic chest, 256^3 voxels of 2 mm):
 # installs what it needs, builds, and renders an AP and a lateral DRR.
 # Writes out/chest_ap.tif and out/chest_lateral.tif (32-bit float line integrals) and

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Builds the libFuzzer targets (clang, ASan + UBSan) and fuzzes each for SECONDS (default 300),
 # starting from its seed corpus tests/fuzz/corpus/<target>/. New inputs go to a work corpus
 # (build-fuzz/corpus/<target>); a crash is written into tests/fuzz/corpus/<target>/ as

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The installable package, checked as a controller's build would use it: installs the firmware
 # build (cmake --install: libdrr, drr.h, the CMake package and drr.pc) into a staging prefix, as
 # a static and as a shared library, and builds and runs the example controller

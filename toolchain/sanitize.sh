@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The whole test suite under AddressSanitizer + UndefinedBehaviorSanitizer (clang, every report
 # fatal), the fuzz corpora's replay included; test_alloc is left out (it replaces malloc, as ASan
 # does). Usage: toolchain/sanitize.sh [BUILD_DIR]   (default build-asan)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Installs the Debian 12 packages the build, the tests and the tools need. Safe to run again.
 # Usage: toolchain/setup.sh [--with-plastimatch] [--cross TRIPLE]...
 #   --cross TRIPLE: Debian's cross g++ for TRIPLE (aarch64-linux-gnu, arm-linux-gnueabihf) and
@@ -7,6 +8,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config   # toolchain
+  ccache                                         # toolchain/build.sh: objects compiled once across build folders
   clang libomp-14-dev                            # the second compiler the tests build with
   libeigen3-dev                                  # lib/: fixed-size geometry
   doctest-dev                                    # tests/

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /* An example controller built against the installed package (find_package(drr) or pkg-config):
  * one context in memory sized once, a CT, two imagers at +-45 degrees, an "X-ray" pair taken
  * at a couch error, and the registration that finds the correction. All memory is set up before

@@ -1,22 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
 // The C API: translates drr.h's structs to the core's types and statuses, nothing more.
 #include "drr/drr.h"
 
 #include <cmath>
 #include <cstddef>
 
-#include "core/calibration.hpp"
-#include "core/checksum.hpp"
-#include "core/context.hpp"
-#include "core/features.hpp"
-#include "core/firmness.hpp"
-#include "core/geometry.hpp"
-#include "core/types.hpp"
-#include "core/view_output.hpp"
+#include "drr/common/calibration.hpp"
+#include "drr/common/context.hpp"
+#include "drr/common/features.hpp"
+#include "drr/common/geometry.hpp"
+#include "drr/common/types.hpp"
+#include "drr/common/view_output.hpp"
+#include "drr/lightfield/checksum.hpp"
+#include "drr/registration/firmness.hpp"
 
 namespace {
 
 using drr::Status;
 
+// Every constant below is written twice, in drr.h and in the core, on purpose: drr.h must stand
+// alone when installed (a controller includes it and nothing else), and lib/ sits below
+// firmware_api/ and speaks C++ (enum classes, constexpr), so neither can include the other and
+// a generated header would hide the values from both readers. These asserts make a difference a
+// compile error of the shim, which is the one place that sees both.
 static_assert(DRR_OK == int(Status::ok) && DRR_ERR_ARGUMENT == int(Status::argument) &&
                   DRR_ERR_MEMORY == int(Status::memory) && DRR_ERR_ALIGNMENT == int(Status::alignment) &&
                   DRR_ERR_STATE == int(Status::state) && DRR_ERR_RANGE == int(Status::range) &&
@@ -49,6 +55,8 @@ static_assert(DRR_MEASURE_NCC == int(drr::Measure::ncc) &&
                   DRR_REGISTER_DEGENERATE == int(drr::RegisterOutcome::degenerate) &&
                   DRR_OPTIMIZER_BEST_NEIGHBOUR == int(drr::Optimizer::best_neighbour) &&
                   DRR_OPTIMIZER_NELDER_MEAD == int(drr::Optimizer::nelder_mead) &&
+                  DRR_DOUBT_OUTCOME == drr::doubt_outcome && DRR_DOUBT_LOW_SIMILARITY == drr::doubt_similarity &&
+                  DRR_DOUBT_BEYOND_SEARCH == drr::doubt_beyond_search &&
                   DRR_MAX_REGISTER_LEVELS == drr::max_register_levels &&
                   DRR_FIRMNESS_EVALUATIONS == drr::firmness_evaluations && DRR_MIN_LEVEL_PIXELS == drr::min_level_pixels,
               "registration constants must agree");
@@ -316,7 +324,7 @@ drr_status drr_render(drr_context *ctx, int32_t view, int32_t method, const drr_
 drr_status drr_slab_checksum(const void *data, size_t bytes, uint64_t *out) {
     if (out == nullptr || (data == nullptr && bytes != 0)) return DRR_ERR_ARGUMENT;
     if constexpr (!drr::with_lightfield) {
-        return DRR_ERR_UNSUPPORTED;  // the checksum is the slabs' (lib/core/lightfield_off.cpp)
+        return DRR_ERR_UNSUPPORTED;  // the checksum is the slabs' (lib/drr/lightfield/lightfield_off.cpp)
     } else {
         *out = drr::checksum64(data, bytes);
         return DRR_OK;
@@ -421,6 +429,13 @@ drr_status drr_register(drr_context *ctx, const float *const radiographs[], cons
     p.max_seconds = params->max_seconds;
     p.clock = params->clock;
     p.clock_user = params->clock_user;
+    p.coarse_method = drr::Method(params->coarse_method);
+    for (int k = 0; k < 6; ++k) {
+        p.coarse_bounds.lo[k] = params->coarse_search.lo[k];
+        p.coarse_bounds.hi[k] = params->coarse_search.hi[k];
+    }
+    p.coarse_max_evaluations = params->coarse_max_evaluations;
+    p.min_similarity = params->min_similarity;
     const drr::Pose s{start->rx_deg, start->ry_deg, start->rz_deg, start->tx_mm, start->ty_mm, start->tz_mm};
     drr::RegisterResult r;
     const Status status = core(ctx)->register_pose(p, s, &r);
@@ -429,6 +444,7 @@ drr_status drr_register(drr_context *ctx, const float *const radiographs[], cons
     out->similarity = r.similarity;
     out->evaluations = r.evaluations;
     out->coarse_evaluations = r.coarse_evaluations;
+    out->stage_evaluations = r.stage_evaluations;
     out->levels = r.levels;
     out->level = r.level;
     out->drrs = r.drrs;
@@ -442,6 +458,7 @@ drr_status drr_register(drr_context *ctx, const float *const radiographs[], cons
     }
     out->weakest_firmness = r.weakest_firmness;
     out->weak = r.weak;
+    out->doubts = r.doubts;
     return DRR_OK;
 }
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // One 64-byte aligned allocation of `count` values, made before anything is timed and freed at the
 // end: drr-timing's context, slabs, images and latency arrays. Values are not initialised.

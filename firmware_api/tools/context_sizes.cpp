@@ -1,6 +1,7 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-context-sizes: the bytes drr_context_size() asks for typical scenes of the default geometry,
-// as a Markdown table: what a controller reserves for each configuration (README.md, "Leaving
-// features out"). Configurations of features that this build of the library left out say so.
+// as a Markdown table: what a controller reserves for each configuration (docs/building.md,
+// "Leaving features out"). Configurations of features that this build of the library left out say so.
 // The slabs are the default scene's (uint16, planned by drr_slab_plan() on the default phantom).
 #include <algorithm>
 #include <cstdint>

@@ -1,7 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 // drr-timing: the target's timing program. Renders and registers the default scene many times in
 // fixed memory and reports each call's latency: min, median, p99, p99.9, max and jitter.
 // Firmware dependencies only (drr.h, the default phantom, the C++ standard library, OpenMP, POSIX):
-// it needs no file. README.md, "Timing on the target (drr-timing)".
+// it needs no file. docs/tools.md, "Timing on the target (drr-timing)".
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +13,7 @@
 #include <string>
 
 #include "aligned_array.hpp"
-#include "bench/machine.hpp"
+#include "machine.hpp"
 #include "drr/drr.h"
 #include "timing_context.hpp"
 #include "timing_options.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A firmware context in one aligned allocation, set up with a scene's CT and views.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // drr-timing's command line, parsed by hand (no CLI library on the target): small and strict.
 #include <cstdint>

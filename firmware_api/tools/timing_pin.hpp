@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Thread pinning for drr-timing: OpenMP thread i on the i-th CPU this process may run on.
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // drr-timing's registrations: a known truth pose, starts offset from it, the tools' registration
 // parameters, and how many registrations found the truth.

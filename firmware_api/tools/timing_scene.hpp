@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What drr-timing renders: the host tools' default scene (host_tools/scenes/default.json) written
 // out in code, so that the target needs no file and no JSON: the default torso phantom at the
@@ -6,14 +7,14 @@
 #include <string>
 
 #include "drr/drr.h"
-#include "io/volume.hpp"
+#include "phantom/ct_volume.hpp"
 
 namespace drr::timing {
 
 inline constexpr int max_views = 2;
 
 struct TimingScene {
-    io::Volume ct;  // the default phantom, int16 HU
+    ct::Volume ct;  // the default phantom, int16 HU
     drr_volume volume{};
     double isocenter_ct_mm[3] = {0, 0, 0};
     int views = 0;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // drr-timing's light slabs: built in memory for the scene (small, as the detector is binned), or
 // read from the files the host built (fopen/fread), each in one DRR_SLAB_ALIGNMENT aligned blob.

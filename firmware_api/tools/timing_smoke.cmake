@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # drr-timing's smoke test (tests/CMakeLists.txt): runs it, through the cross-compiling emulator
 # when there is one, and checks its exit status and the lines of its report. No timing checks.
 #   cmake -DEXE=drr-timing [-DEMULATOR=qemu-aarch64|-L|SYSROOT] -DARGS=--renders|5|... -DEXIT=0|2

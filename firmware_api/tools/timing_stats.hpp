@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Latencies: the monotonic clock, nearest-rank percentiles and the report's table rows.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Plastimatch's `drr` as the peer of the benchmark: its geometry expressed as a drr_view, and a
 // run of the installed program with its own in-process timing. See shared PLASTIMATCH.md.

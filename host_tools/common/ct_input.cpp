@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "common/ct_input.hpp"
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/names.hpp"
 #include "io/calibration_csv.hpp"
 #include "io/dicom_series.hpp"
 #include "io/file_error.hpp"
@@ -15,27 +17,31 @@
 namespace drr::tools {
 namespace {
 
+const Named<PatientSetup> patient_setups[] = {
+    {"HFS", PatientSetup::hfs}, {"FFS", PatientSetup::ffs}, {"HFP", PatientSetup::hfp}, {"FFP", PatientSetup::ffp}};
+const Named<Units> units[] = {{"hu", Units::hu}, {"mu", Units::mu}};
+
 // Float HU to float mu, with the formula of DESIGN.md (the one the firmware applies to int16).
-void hu_to_mu(io::Volume &v, double mu_water) {
+void hu_to_mu(ct::Volume &v, double mu_water) {
     for (float &value : v.f32) value = float(mu_water * std::max(0.0, 1.0 + double(value) / 1000.0));
 }
 
 // Float HU that are whole numbers within int16 (as Plastimatch and most scanners write them)
 // become int16 HU without loss: half the memory, and the exact integer path of the firmware.
-bool float_hu_to_short(io::Volume &v) {
+bool float_hu_to_short(ct::Volume &v) {
     for (float value : v.f32)
         if (!(value >= -32768.0f && value <= 32767.0f) || value != float(int(value))) return false;
     v.i16.assign(v.f32.begin(), v.f32.end());
     v.f32.clear();
     v.f32.shrink_to_fit();
-    v.kind = io::VoxelKind::i16;
+    v.kind = ct::VoxelKind::i16;
     return true;
 }
 
 // A NaN or infinite voxel has no attenuation to give: converted from HU it would become air
 // (max(0, NaN) is 0), used as mu it would poison every ray through it. Either way it is refused,
 // naming the file and where the first one is.
-void check_finite(const io::Volume &v, const std::string &path) {
+void check_finite(const ct::Volume &v, const std::string &path) {
     const auto bad = [](float value) { return !std::isfinite(value); };
     const auto first = std::find_if(v.f32.begin(), v.f32.end(), bad);
     if (first == v.f32.end()) return;
@@ -49,15 +55,15 @@ void check_finite(const io::Volume &v, const std::string &path) {
                                   std::to_string(k) + ")");
 }
 
-void short_to_float(io::Volume &v) {
+void short_to_float(ct::Volume &v) {
     v.f32.assign(v.i16.begin(), v.i16.end());
     v.i16.clear();
     v.i16.shrink_to_fit();
-    v.kind = io::VoxelKind::f32;
+    v.kind = ct::VoxelKind::f32;
 }
 
 // The setup a CT is placed by: the one given, else the one its series states, else the room's.
-PatientSetup resolve_setup(const std::string &given, const io::Volume &v, const std::string &path, bool series) {
+PatientSetup resolve_setup(const std::string &given, const ct::Volume &v, const std::string &path, bool series) {
     const std::string &scanned = v.patient_position;
     if (!given.empty() && !scanned.empty() && given != scanned)
         throw io::FileError(path, "the series was scanned " + scanned + ", the patient setup given is " + given +
@@ -80,26 +86,16 @@ PatientSetup resolve_setup(const std::string &given, const io::Volume &v, const 
 }  // namespace
 
 PatientSetup patient_setup_from_name(const std::string &name) {
-    if (name == "HFS") return PatientSetup::hfs;
-    if (name == "FFS") return PatientSetup::ffs;
-    if (name == "HFP") return PatientSetup::hfp;
-    if (name == "FFP") return PatientSetup::ffp;
-    throw std::invalid_argument("patient setup '" + name +
-                                "' is not supported (HFS, FFS, HFP or FFP: head or feet first, supine or prone)");
+    if (const PatientSetup *setup = find_named(patient_setups, name)) return *setup;
+    throw std::invalid_argument("patient setup '" + name + "' is not supported (" + name_list(patient_setups) +
+                                ": head or feet first, supine or prone)");
 }
 
 const char *patient_setup_name(PatientSetup setup) {
-    switch (setup) {
-        case PatientSetup::hfs: return "HFS";
-        case PatientSetup::ffs: return "FFS";
-        case PatientSetup::hfp: return "HFP";
-        case PatientSetup::ffp: return "FFP";
-        case PatientSetup::room: break;
-    }
-    return "room";
+    return setup == PatientSetup::room ? "room" : name_of(patient_setups, setup);
 }
 
-io::Matrix3 patient_to_room(PatientSetup setup) {
+ct::Matrix3 patient_to_room(PatientSetup setup) {
     // Columns: the room directions of the patient's left (L), posterior (P) and superior (S).
     // Head first puts S toward the gantry (+y), feet first away; supine puts P down (-z), prone
     // up; L then follows, as the patient is not mirrored (every matrix has determinant +1).
@@ -110,32 +106,28 @@ io::Matrix3 patient_to_room(PatientSetup setup) {
         case PatientSetup::ffp: return {1, 0, 0, 0, 0, -1, 0, 1, 0};    // L +x, P +z, S -y
         case PatientSetup::room: break;
     }
-    return io::identity_matrix;
+    return ct::identity_matrix;
 }
 
 std::array<double, 3> CtInput::in_ct_frame(const std::array<double, 3> &file_point) const {
-    return io::times(patient_to_room(setup), file_point);
+    return ct::times(patient_to_room(setup), file_point);
 }
 
-Units units_from_name(const std::string &name) {
-    if (name == "hu") return Units::hu;
-    if (name == "mu") return Units::mu;
-    throw std::invalid_argument("unknown units '" + name + "' (hu or mu)");
-}
+Units units_from_name(const std::string &name) { return value_named(units, name, "units"); }
 
-drr_volume describe(const io::Volume &v, const io::Matrix3 &to_room, double mu_water_per_mm, double air_threshold_hu) {
+drr_volume describe(const ct::Volume &v, const ct::Matrix3 &to_room, double mu_water_per_mm, double air_threshold_hu) {
     drr_volume volume;
     std::memset(&volume, 0, sizeof volume);
     volume.struct_size = sizeof volume;
-    const std::array<double, 3> origin = io::times(to_room, v.origin_mm);
+    const std::array<double, 3> origin = ct::times(to_room, v.origin_mm);
     for (int a = 0; a < 3; ++a) {
         volume.dims[a] = v.dims[a];
         volume.spacing_mm[a] = v.spacing_mm[a];
         volume.origin_mm[a] = origin[a];
     }
-    const io::Matrix3 direction = io::times(to_room, v.direction);
+    const ct::Matrix3 direction = ct::times(to_room, v.direction);
     std::copy(direction.begin(), direction.end(), volume.direction);
-    volume.voxel_type = v.kind == io::VoxelKind::i16 ? DRR_VOXEL_I16_HU : DRR_VOXEL_F32_MU;
+    volume.voxel_type = v.kind == ct::VoxelKind::i16 ? DRR_VOXEL_I16_HU : DRR_VOXEL_F32_MU;
     volume.voxels = v.data();
     volume.mu_water_per_mm = mu_water_per_mm;
     volume.air_threshold_hu = air_threshold_hu;
@@ -203,10 +195,10 @@ CtInput load_ct(const CtRequest &request) {
     } else {
         ct.voxels = io::read_metaimage(path);
         ct.description = path;
-        if (ct.voxels.kind == io::VoxelKind::f32) check_finite(ct.voxels, path);
+        if (ct.voxels.kind == ct::VoxelKind::f32) check_finite(ct.voxels, path);
     }
     const double mu_water = request.mu_water_per_mm > 0.0 ? request.mu_water_per_mm : DRR_DEFAULT_MU_WATER_PER_MM;
-    if (units == Units::hu && ct.voxels.kind == io::VoxelKind::f32 && !float_hu_to_short(ct.voxels)) {
+    if (units == Units::hu && ct.voxels.kind == ct::VoxelKind::f32 && !float_hu_to_short(ct.voxels)) {
         // As float mu, the firmware would clip air by the linear formula, not the curve.
         if (calibrated)
             throw io::FileError(path,
@@ -214,14 +206,14 @@ CtInput load_ct(const CtRequest &request) {
                                 "not): convert it to int16 HU first");
         hu_to_mu(ct.voxels, mu_water);
     }
-    if (units == Units::mu && ct.voxels.kind == io::VoxelKind::i16) short_to_float(ct.voxels);
+    if (units == Units::mu && ct.voxels.kind == ct::VoxelKind::i16) short_to_float(ct.voxels);
     ct.setup = resolve_setup(patient_setup, ct.voxels, path.empty() ? "default phantom" : path, series);
     // Say so where nobody gave the setup of a file: a patient's MetaImage is in DICOM's LPS axes.
     if (!path.empty() && !series && patient_setup.empty())
         ct.description += " (axes taken as the room's: no patient setup given)";
     ct.volume = describe(ct.voxels, patient_to_room(ct.setup), request.mu_water_per_mm, request.air_threshold_hu);
     // int16 HU go through the curve in the firmware; float voxels are mu already.
-    if (calibrated && ct.voxels.kind == io::VoxelKind::i16) {
+    if (calibrated && ct.voxels.kind == ct::VoxelKind::i16) {
         ct.calibration = request.calibration;
         ct.volume.calibration = ct.calibration.data();
         ct.volume.calibration_points = int32_t(ct.calibration.size());

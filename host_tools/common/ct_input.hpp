@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The CT as the tools hand it to the firmware: read from a MetaImage file or a DICOM series, or
 // made as the embedded default phantom, with voxels in the type drr.h takes, placed in the room
@@ -7,7 +8,7 @@
 #include <vector>
 
 #include "drr/drr.h"
-#include "io/volume.hpp"
+#include "phantom/ct_volume.hpp"
 
 namespace drr::tools {
 
@@ -29,11 +30,11 @@ PatientSetup patient_setup_from_name(const std::string &name);
 const char *patient_setup_name(PatientSetup setup);  // "HFS", ... or "room"
 
 // The rotation from the patient frame to the room frame (columns: where L, P and S point).
-io::Matrix3 patient_to_room(PatientSetup setup);
+ct::Matrix3 patient_to_room(PatientSetup setup);
 
 // A CT ready for drr_set_volume(): owns the voxels and the calibration curve that `volume` points to.
 struct CtInput {
-    io::Volume voxels;  // as the firmware reads them (int16 HU or float mu per mm), in the file's frame
+    ct::Volume voxels;  // as the firmware reads them (int16 HU or float mu per mm), in the file's frame
     PatientSetup setup = PatientSetup::room;
     std::vector<drr_calibration_point> calibration;  // int16 HU through a curve: its points; else empty
     drr_volume volume{};      // in the CT frame of the firmware: the file's frame turned by the setup
@@ -83,6 +84,6 @@ void check_calibration_curve(const std::vector<drr_calibration_point> &curve, co
 std::vector<drr_calibration_point> read_calibration_curve(const std::string &path);
 
 // Points a drr_volume at v's voxels, its origin and direction turned by `to_room`.
-drr_volume describe(const io::Volume &v, const io::Matrix3 &to_room, double mu_water_per_mm, double air_threshold_hu);
+drr_volume describe(const ct::Volume &v, const ct::Matrix3 &to_room, double mu_water_per_mm, double air_threshold_hu);
 
 }  // namespace drr::tools

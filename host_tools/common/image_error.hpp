@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // How far one DRR is from a reference DRR of the same pose: the measures the error-against-run-
 // time report gives (the reference is the exact Siddon image).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Parsing of the small value lists the command lines take ("x,y,z", "512x384", a pose).
 // Each function throws std::invalid_argument with a message that quotes the text.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A progress bar on stderr for long builds: done / total, rate and time left. On a terminal it
 // redraws one line (at most 5 times a second); otherwise it prints a line every 10%.

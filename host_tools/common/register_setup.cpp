@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "common/register_setup.hpp"
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "common/names.hpp"
 #include "common/session.hpp"
 
 namespace drr::tools {
@@ -30,6 +32,18 @@ drr_register_params scene_register_params(const Scene &scene, int32_t measure, i
     return p;
 }
 
+Scene registration_bench_scene() {
+    Scene scene = default_scene();
+    scene.views.clear();
+    for (double gantry : {-45.0, 45.0}) {
+        drr_view view;
+        check(drr_view_from_gantry(1000.0, 1500.0, gantry, 256, 256, 400.0 / 256.0, &view), "drr_view_from_gantry");
+        scene.views.push_back(view);
+    }
+    scene.slab.image_mm = 1.0;
+    return scene;
+}
+
 drr_config register_config(const Scene &scene, int32_t method, uint64_t slab_bytes) {
     Scene registering = scene;
     registering.features = feature_of_method(method) | DRR_FEATURE_REGISTRATION;
@@ -42,26 +56,19 @@ double steady_seconds(void *) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-int32_t measure_from_name(const std::string &name) {
-    if (name == "ncc") return DRR_MEASURE_NCC;
-    if (name == "gc") return DRR_MEASURE_GRADIENT_CORRELATION;
-    if (name == "mi") return DRR_MEASURE_MUTUAL_INFORMATION;
-    throw std::invalid_argument("unknown measure '" + name + "' (ncc, gc or mi)");
-}
+namespace {
 
-const char *measure_name(int32_t measure) {
-    return measure == DRR_MEASURE_NCC ? "ncc" : measure == DRR_MEASURE_GRADIENT_CORRELATION ? "gc" : "mi";
-}
+const Named<int32_t> measures[] = {
+    {"ncc", DRR_MEASURE_NCC}, {"gc", DRR_MEASURE_GRADIENT_CORRELATION}, {"mi", DRR_MEASURE_MUTUAL_INFORMATION}};
+const Named<int32_t> optimizers[] = {{"best-neighbour", DRR_OPTIMIZER_BEST_NEIGHBOUR},
+                                     {"nelder-mead", DRR_OPTIMIZER_NELDER_MEAD}};
 
-int32_t optimizer_from_name(const std::string &name) {
-    if (name == "best-neighbour") return DRR_OPTIMIZER_BEST_NEIGHBOUR;
-    if (name == "nelder-mead") return DRR_OPTIMIZER_NELDER_MEAD;
-    throw std::invalid_argument("unknown optimizer '" + name + "' (best-neighbour or nelder-mead)");
-}
+}  // namespace
 
-const char *optimizer_name(int32_t optimizer) {
-    return optimizer == DRR_OPTIMIZER_NELDER_MEAD ? "nelder-mead" : "best-neighbour";
-}
+int32_t measure_from_name(const std::string &name) { return value_named(measures, name, "measure"); }
+const char *measure_name(int32_t measure) { return name_of(measures, measure); }
+int32_t optimizer_from_name(const std::string &name) { return value_named(optimizers, name, "optimizer"); }
+const char *optimizer_name(int32_t optimizer) { return name_of(optimizers, optimizer); }
 
 const char *outcome_name(int32_t outcome) {
     switch (outcome) {

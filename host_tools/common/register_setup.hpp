@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the host tools need to call drr_register(): parameters from a scene, a clock, names.
 #include <array>
@@ -12,8 +13,8 @@ namespace drr::tools {
 // Joint histogram bins the tools configure for mutual information.
 inline constexpr int register_histogram_bins = 64;
 
-// The optimiser and levels the tools use unless told otherwise (README, "Registration": chosen by
-// drr-register-bench).
+// The optimiser and levels the tools use unless told otherwise (docs/benchmarks.md, "Registration:
+// accuracy against run time": chosen by drr-register-bench).
 inline constexpr int32_t default_optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
 inline constexpr int default_register_levels = 3;
 
@@ -27,6 +28,11 @@ drr_register_params scene_register_params(const Scene &scene, int32_t measure, i
 inline std::array<double, 6> pose_values(const drr_pose &p) {
     return {p.rx_deg, p.ry_deg, p.rz_deg, p.tx_mm, p.ty_mm, p.tz_mm};
 }
+
+// The registration benchmarks' scene: two oblique imagers at +-45 degrees, 256^2 pixels of
+// 400/256 mm, SAD 1000, SID 1500, the torso phantom, +-5 degrees and +-10 mm; slabs of
+// 10 mm / 1 mm in u16.
+Scene registration_bench_scene();
 
 // The configuration of a controller that registers the scene's views with `method`.
 drr_config register_config(const Scene &scene, int32_t method, uint64_t slab_bytes);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "common/scene.hpp"
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/names.hpp"
 #include "common/parse.hpp"
 #include "common/session.hpp"
 
@@ -69,7 +71,7 @@ drr_view gantry_view(double sad, double sid, double gantry, int cols, int rows, 
     return view;
 }
 
-// drr_set_view()'s rules for an explicit view (drr.h; lib/core/geometry.cpp, check_view), checked
+// drr_set_view()'s rules for an explicit view (drr.h; lib/drr/common/geometry.cpp, check_view), checked
 // here so that a bad view is refused naming its file, index and key, not later as a bare status.
 // The parser holds no context: the rules are mirrored, with the library's documented tolerance.
 constexpr double axis_tolerance = 1e-6;  // drr.h, drr_set_view(): unit and orthogonal axes within 1e-6
@@ -512,15 +514,15 @@ std::string scene_slab_path(const Scene &scene, int view, const std::string &pat
     return path;
 }
 
-int32_t slab_value_type_from_name(const std::string &name) {
-    if (name == "f32") return DRR_SLAB_F32;
-    if (name == "f16") return DRR_SLAB_F16;
-    if (name == "u16") return DRR_SLAB_U16;
-    throw std::invalid_argument("unknown slab value type '" + name + "' (f32, f16 or u16)");
-}
+namespace {
 
-const char *slab_value_type_name(int32_t type) {
-    return type == DRR_SLAB_F16 ? "f16" : type == DRR_SLAB_U16 ? "u16" : "f32";
+const Named<int32_t> slab_value_types[] = {{"f32", DRR_SLAB_F32}, {"f16", DRR_SLAB_F16}, {"u16", DRR_SLAB_U16}};
+
+}  // namespace
+
+int32_t slab_value_type_from_name(const std::string &name) {
+    return value_named(slab_value_types, name, "slab value type");
 }
+const char *slab_value_type_name(int32_t type) { return name_of(slab_value_types, type); }
 
 }  // namespace drr::tools

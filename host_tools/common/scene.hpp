@@ -1,7 +1,8 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A scene: one CT, its isocentre, the imagers, the search space of a registration, the methods
 // it uses and how its light slabs are sampled. Every host tool reads it (--scene FILE, JSON; the
-// format is in README.md, "Scene files"); without a file the tools use default_scene().
+// format is in docs/tools.md, "Scene files"); without a file the tools use default_scene().
 // From a scene the tools derive the firmware configuration that holds what it needs, no more.
 #include <array>
 #include <string>
@@ -13,8 +14,8 @@
 namespace drr::tools {
 
 struct SlabSpec {
-    // The default scene's sampling: PSNR 46 dB against Siddon from 225 MiB (README.md, "Error
-    // against run time"); the image-plane spacing decides the error most.
+    // The default scene's sampling: PSNR 46 dB against Siddon from 225 MiB (docs/benchmarks.md,
+    // "Light fields: error against run time"); the image-plane spacing decides the error most.
     double focal_mm = 10.0;   // sample spacing on the focal plane
     double image_mm = 0.75;   // sample spacing on the image plane (at the isocentre)
     int32_t value_type = DRR_SLAB_U16;

@@ -1,7 +1,10 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "common/session.hpp"
 
 #include <cstdlib>
 #include <cstring>
+
+#include "common/names.hpp"
 
 namespace drr::tools {
 
@@ -58,16 +61,15 @@ drr_config make_config(int threads, int views, int cols, int rows, uint32_t feat
     return config;
 }
 
-int32_t method_from_name(const std::string &name) {
-    if (name == "siddon") return DRR_METHOD_SIDDON;
-    if (name == "trilinear") return DRR_METHOD_TRILINEAR;
-    if (name == "lightfield") return DRR_METHOD_LIGHTFIELD;
-    throw std::invalid_argument("unknown method '" + name + "' (siddon, trilinear or lightfield)");
-}
+namespace {
 
-const char *method_name(int32_t method) {
-    return method == DRR_METHOD_SIDDON ? "siddon" : method == DRR_METHOD_TRILINEAR ? "trilinear" : "lightfield";
-}
+const Named<int32_t> methods[] = {
+    {"siddon", DRR_METHOD_SIDDON}, {"trilinear", DRR_METHOD_TRILINEAR}, {"lightfield", DRR_METHOD_LIGHTFIELD}};
+
+}  // namespace
+
+int32_t method_from_name(const std::string &name) { return value_named(methods, name, "method"); }
+const char *method_name(int32_t method) { return name_of(methods, method); }
 
 uint32_t feature_of_method(int32_t method) {
     return method == DRR_METHOD_SIDDON      ? DRR_FEATURE_SIDDON

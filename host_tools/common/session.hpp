@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A firmware context as the host tools use it: owns its aligned memory and turns every failing
 // status into an exception that names the call.

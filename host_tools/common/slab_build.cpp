@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "common/slab_build.hpp"
 
 #include <algorithm>
@@ -59,6 +60,20 @@ std::vector<unsigned char> encode_payload(const std::vector<float> &samples, drr
           "drr_slab_encode_values");
     info->payload_bytes = payload.size();
     return payload;
+}
+
+std::vector<SlabBlob> build_scene_slabs(SlabBuilder &builder) {
+    std::vector<SlabBlob> slabs;
+    for (int v = 0; v < int(builder.scene.views.size()); ++v) {
+        drr_slab_info info = builder.plan(v);
+        const std::uint64_t slices = std::uint64_t(info.u.count) * std::uint64_t(info.v.count);
+        Progress progress("slab of view " + std::to_string(v), slices, "slices");
+        const std::vector<float> samples = build_slices(builder, info, 0, slices, &progress);
+        progress.finish();
+        const std::vector<unsigned char> payload = encode_payload(samples, &info);
+        slabs.push_back(make_slab_blob(info, payload.data()));
+    }
+    return slabs;
 }
 
 std::uint64_t parse_bytes(const std::string &text) {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Building a scene's slabs through drr.h: plan each view's slab, compute its slices with the
 // library's exact ray casting, encode them in the scene's value type.
@@ -8,6 +9,7 @@
 #include "common/progress.hpp"
 #include "common/scene.hpp"
 #include "common/session.hpp"
+#include "common/slab_file.hpp"
 
 namespace drr::tools {
 
@@ -30,6 +32,10 @@ std::vector<float> build_slices(SlabBuilder &builder, const drr_slab_info &info,
 // The payload of a whole slab from its float32 samples, in info->value_type; sets the U16 scale
 // (largest sample / 65535; 1 when every sample is 0) and payload_bytes.
 std::vector<unsigned char> encode_payload(const std::vector<float> &samples, drr_slab_info *info);
+
+// Every view's slab of the builder's scene, built in memory (progress on stderr): for the
+// benchmarks that register with the light field without writing files.
+std::vector<SlabBlob> build_scene_slabs(SlabBuilder &builder);
 
 // "512MiB", "2G", "1000000": bytes (binary suffixes K, M, G, T with or without "iB").
 std::uint64_t parse_bytes(const std::string &text);

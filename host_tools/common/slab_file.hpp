@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Slab files on the host: the header and payload as drr.h defines them (the library writes and
 // checks the header), read whole into 64-byte aligned memory so that it can be attached as is.

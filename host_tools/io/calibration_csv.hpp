@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A calibration curve as a clinic keeps it: a small text table of HU and linear attenuation per mm,
 // one point per line, measured with a phantom of known materials for its beam.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "io/dicom_series.hpp"
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <dcmtk/dcmjpeg/djdecode.h>
 #include <dcmtk/dcmjpls/djdecode.h>
 
+#include "io/direction.hpp"
 #include "io/file_error.hpp"
 
 namespace drr::io {
@@ -201,7 +203,7 @@ bool is_directory(const std::string &path) {
     return fs::is_directory(fs::path(path), error);
 }
 
-Volume read_dicom_series(const std::string &folder) {
+ct::Volume read_dicom_series(const std::string &folder) {
     std::vector<std::string> paths;
     std::error_code error;
     for (fs::directory_iterator it(fs::path(folder), error), end; !error && it != end; it.increment(error))
@@ -219,10 +221,10 @@ Volume read_dicom_series(const std::string &folder) {
     // The voxel axes: i along a row, j down a column, k along the slice normal (row x column), so
     // that slices sorted by their position along the normal are the volume's k.
     const std::array<double, 6> &o = slices.front().orientation;
-    const Matrix3 cosines = {o[0], o[3], o[1] * o[5] - o[2] * o[4],  //
+    const ct::Matrix3 cosines = {o[0], o[3], o[1] * o[5] - o[2] * o[4],  //
                              o[1], o[4], o[2] * o[3] - o[0] * o[5],  //
                              o[2], o[5], o[0] * o[4] - o[1] * o[3]};
-    Matrix3 direction{};
+    ct::Matrix3 direction{};
     if (!orthonormalise(cosines, 1e-4, &direction))
         throw FileError(slices.front().path, "Image Orientation (Patient) " + text({o[0], o[1], o[2]}) + ", " +
                                                  text({o[3], o[4], o[5]}) +
@@ -266,13 +268,13 @@ Volume read_dicom_series(const std::string &folder) {
                                     " mm apart, the closest slices " + std::to_string(step) + " mm");
     }
 
-    Volume v;
+    ct::Volume v;
     v.dims = {first.columns, first.rows, int(slices.size())};
     v.spacing_mm = {first.pixel_spacing[1], first.pixel_spacing[0], step};
     v.origin_mm = first.position;
     v.direction = direction;
     v.patient_position = first.patient_position;
-    v.kind = VoxelKind::f32;
+    v.kind = ct::VoxelKind::f32;
     v.f32.resize(v.voxel_count());
     const std::size_t plane = std::size_t(first.columns) * std::size_t(first.rows);
     for (std::size_t k = 0; k < slices.size(); ++k) read_pixels(slices[k], v.f32.data() + k * plane);

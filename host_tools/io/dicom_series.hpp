@@ -1,10 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A CT series from a folder of DICOM files, read with DCMTK (host tools only: the firmware stays
 // DICOM-free). The slices become one volume in the series' patient frame, voxels in HU (rescale
 // slope and intercept applied), sorted by their position along the slice normal, not by file name.
 #include <string>
 
-#include "io/volume.hpp"
+#include "phantom/ct_volume.hpp"
 
 namespace drr::io {
 
@@ -22,6 +23,6 @@ bool is_directory(const std::string &path);
 // pixel spacing, orientation or patient position, row and column directions that are not unit and
 // orthogonal, gantry tilt (a tag or positions off the slice normal), slices at the same position,
 // uneven spacing, missing slices, fewer than two slices, pixel data that is not 16-bit grey.
-Volume read_dicom_series(const std::string &folder);
+ct::Volume read_dicom_series(const std::string &folder);
 
 }  // namespace drr::io

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // The one exception the file-format code throws: a std::runtime_error whose message names the file
 // and the problem, e.g. "ct.mha: DimSize has 2 values, expected 3".

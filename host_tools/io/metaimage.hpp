@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // MetaImage (ITK MetaIO) CT volumes: ".mha" (header and data in one file) and ".mhd" (header) with
 // a separate raw data file, in the dialect ITK and Plastimatch write.
@@ -9,7 +10,7 @@
 #include <string>
 
 #include "io/file_error.hpp"
-#include "io/volume.hpp"
+#include "phantom/ct_volume.hpp"
 
 namespace drr::io {
 
@@ -23,7 +24,7 @@ namespace drr::io {
 // Required keys: NDims, DimSize, ElementType, ElementSpacing or ElementSize, ElementDataFile
 // (which must be the last key). Throws FileError for anything unsupported, missing, inconsistent or
 // truncated.
-Volume read_metaimage(const std::string &path);
+ct::Volume read_metaimage(const std::string &path);
 
 // Writes v as MetaImage in the form ITK and Plastimatch read.
 // path: ends in ".mha" (header and data in one file, ElementDataFile = LOCAL) or ".mhd" (header;
@@ -32,6 +33,6 @@ Volume read_metaimage(const std::string &path);
 // Throws FileError for another extension, an inconsistent volume (dims <= 0, a voxel vector whose
 // size is not the voxel count, non-finite or non-positive spacing, non-finite origin) or a failed
 // write.
-void write_metaimage(const std::string &path, const Volume &v, bool compress);
+void write_metaimage(const std::string &path, const ct::Volume &v, bool compress);
 
 }  // namespace drr::io

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Parsing and checking of MetaImage headers (see metaimage_header.hpp).
 #include "io/metaimage_header.hpp"
 
@@ -9,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "io/direction.hpp"
 #include "io/file_error.hpp"
 
 namespace drr::io::detail {
@@ -153,14 +155,14 @@ bool read_line(std::istream &in, std::string &line, bool &ended, std::size_t &to
 
 // The direction of `key`, when given: MetaIO writes one axis per three numbers (ITK's
 // MetaImageIO reads numbers 3a..3a+2 as the direction of axis a), so they are the matrix's columns.
-std::optional<Matrix3> read_direction(const Fields &f, const std::string &key) {
+std::optional<ct::Matrix3> read_direction(const Fields &f, const std::string &key) {
     const std::string *v = f.find(key);
     if (!v) return std::nullopt;
     const auto axes = f.doubles<9>(key, *v);
-    Matrix3 m{};
+    ct::Matrix3 m{};
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) m[std::size_t(3 * r + c)] = axes[std::size_t(3 * c + r)];
-    Matrix3 exact{};
+    ct::Matrix3 exact{};
     if (!orthonormalise(m, direction_tolerance, &exact))
         f.fail(key + " = " + printable(*v) + ": the voxel axes are not unit and orthogonal");
     return exact;
@@ -176,9 +178,9 @@ std::string printable(std::string_view text, std::size_t max_chars) {
     return shown;
 }
 
-std::size_t voxel_bytes(VoxelKind kind) { return kind == VoxelKind::i16 ? 2 : 4; }
+std::size_t voxel_bytes(ct::VoxelKind kind) { return kind == ct::VoxelKind::i16 ? 2 : 4; }
 
-const char *element_type_name(VoxelKind kind) { return kind == VoxelKind::i16 ? "MET_SHORT" : "MET_FLOAT"; }
+const char *element_type_name(ct::VoxelKind kind) { return kind == ct::VoxelKind::i16 ? "MET_SHORT" : "MET_FLOAT"; }
 
 MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
     Fields f(path);
@@ -228,9 +230,9 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
     }
     const std::string &type = f.require("ElementType");
     if (type == "MET_SHORT")
-        h.kind = VoxelKind::i16;
+        h.kind = ct::VoxelKind::i16;
     else if (type == "MET_FLOAT")
-        h.kind = VoxelKind::f32;
+        h.kind = ct::VoxelKind::f32;
     else
         f.fail("ElementType " + printable(type) + " not supported (only MET_SHORT and MET_FLOAT)");
 
@@ -306,7 +308,7 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path) {
         // direction, so both are ignored.
         const char *first = nullptr;
         for (const char *key : {"TransformMatrix", "Rotation", "Orientation"}) {
-            const std::optional<Matrix3> d = read_direction(f, key);
+            const std::optional<ct::Matrix3> d = read_direction(f, key);
             if (!d) continue;
             if (first) {
                 for (std::size_t e = 0; e < 9; ++e)

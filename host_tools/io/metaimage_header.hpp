@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Internal to drr_io: the MetaImage header, read from a stream and checked, as read_metaimage
 // needs it. Not part of the public interface (include io/metaimage.hpp instead).
@@ -9,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "io/volume.hpp"
+#include "phantom/ct_volume.hpp"
 
 namespace drr::io::detail {
 
@@ -17,8 +18,8 @@ struct MetaHeader {
     std::array<int, 3> dims{0, 0, 0};          // DimSize, each > 0
     std::array<double, 3> spacing_mm{1, 1, 1};  // ElementSpacing (or ElementSize), finite, > 0
     std::array<double, 3> origin_mm{0, 0, 0};   // Offset / Origin / Position, finite
-    Matrix3 direction = identity_matrix;        // TransformMatrix / Rotation / Orientation, orthonormalised
-    VoxelKind kind = VoxelKind::i16;            // MET_SHORT or MET_FLOAT
+    ct::Matrix3 direction = ct::identity_matrix;        // TransformMatrix / Rotation / Orientation, orthonormalised
+    ct::VoxelKind kind = ct::VoxelKind::i16;            // MET_SHORT or MET_FLOAT
     std::size_t voxel_count = 0;                // product of dims, overflow-checked
     std::size_t data_bytes = 0;                 // voxel_count times the voxel size, overflow-checked
     bool compressed = false;                    // CompressedData
@@ -44,9 +45,9 @@ MetaHeader read_metaimage_header(std::istream &in, const std::string &path);
 std::string printable(std::string_view text, std::size_t max_chars = 80);
 
 // The number of bytes of one voxel of `kind` in the file (2 for MET_SHORT, 4 for MET_FLOAT).
-std::size_t voxel_bytes(VoxelKind kind);
+std::size_t voxel_bytes(ct::VoxelKind kind);
 
 // "MET_SHORT" or "MET_FLOAT".
-const char *element_type_name(VoxelKind kind);
+const char *element_type_name(ct::VoxelKind kind);
 
 }  // namespace drr::io::detail

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // read_metaimage (see metaimage.hpp): header, then the voxels from the same file or the data file.
 #include <cctype>
 #include <cerrno>
@@ -56,7 +57,7 @@ void check_header_ends(std::istream &in, const std::string &path) {
 
 }  // namespace
 
-Volume read_metaimage(const std::string &path) {
+ct::Volume read_metaimage(const std::string &path) {
     std::error_code ec;
     // An ifstream opens a folder without complaint on Linux and then reads nothing.
     if (fs::is_directory(path, ec)) fail_open(path, "", path);
@@ -116,7 +117,7 @@ Volume read_metaimage(const std::string &path) {
                                       " bytes cannot hold the " + std::to_string(h.data_bytes) + " bytes of " + what);
     }
 
-    Volume v;
+    ct::Volume v;
     v.dims = h.dims;
     v.spacing_mm = h.spacing_mm;
     v.origin_mm = h.origin_mm;
@@ -124,7 +125,7 @@ Volume read_metaimage(const std::string &path) {
     v.kind = h.kind;
     unsigned char *dst = nullptr;
     // Read or inflate straight into the volume's own storage: no second full-size buffer.
-    if (h.kind == VoxelKind::i16) {
+    if (h.kind == ct::VoxelKind::i16) {
         v.i16.resize(h.voxel_count);
         dst = reinterpret_cast<unsigned char *>(v.i16.data());
     } else {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // write_metaimage (see metaimage.hpp).
 #include <algorithm>
 #include <cctype>
@@ -34,7 +35,7 @@ std::string triple(const std::array<double, 3> &a) { return number(a[0]) + " " +
 
 // The keys and their order are those of ITK's MetaImageIO (and so of Plastimatch), so that any
 // MetaIO reader, including strict hand-written ones, takes the file.
-std::string header_text(const Volume &v, bool compressed, std::uint64_t compressed_bytes, const std::string &data_file) {
+std::string header_text(const ct::Volume &v, bool compressed, std::uint64_t compressed_bytes, const std::string &data_file) {
     std::string h;
     h += "ObjectType = Image\n";
     h += "NDims = 3\n";
@@ -43,13 +44,13 @@ std::string header_text(const Volume &v, bool compressed, std::uint64_t compress
     h += compressed ? "CompressedData = True\n" : "CompressedData = False\n";
     if (compressed) h += "CompressedDataSize = " + std::to_string(compressed_bytes) + "\n";
     // One voxel axis per three numbers: the direction's columns (metaimage_header.cpp).
-    const Matrix3 &d = v.direction;
+    const ct::Matrix3 &d = v.direction;
     h += "TransformMatrix = " + triple({d[0], d[3], d[6]}) + " " + triple({d[1], d[4], d[7]}) + " " +
          triple({d[2], d[5], d[8]}) + "\n";
     h += "Offset = " + triple(v.origin_mm) + "\n";
     h += "CenterOfRotation = 0 0 0\n";
     // ITK's label of its identity (LPS axes); it would be wrong for any other direction.
-    if (v.direction == identity_matrix) h += "AnatomicalOrientation = RAI\n";
+    if (v.direction == ct::identity_matrix) h += "AnatomicalOrientation = RAI\n";
     h += "ElementSpacing = " + triple(v.spacing_mm) + "\n";
     h += "DimSize = " + std::to_string(v.dims[0]) + " " + std::to_string(v.dims[1]) + " " + std::to_string(v.dims[2]) + "\n";
     h += std::string("ElementType = ") + detail::element_type_name(v.kind) + "\n";
@@ -57,11 +58,11 @@ std::string header_text(const Volume &v, bool compressed, std::uint64_t compress
     return h;
 }
 
-void check_volume(const std::string &path, const Volume &v) {
+void check_volume(const std::string &path, const ct::Volume &v) {
     for (int d : v.dims)
         if (d <= 0) throw FileError(path, "cannot write a volume with DimSize " + std::to_string(d));
     const std::size_t n = v.voxel_count();
-    const std::size_t have = v.kind == VoxelKind::i16 ? v.i16.size() : v.f32.size();
+    const std::size_t have = v.kind == ct::VoxelKind::i16 ? v.i16.size() : v.f32.size();
     if (have != n)
         throw FileError(path, "volume holds " + std::to_string(have) + " voxels, its dims call for " + std::to_string(n));
     for (double s : v.spacing_mm)
@@ -112,7 +113,7 @@ std::string lower_extension(const std::string &path) {
 
 }  // namespace
 
-void write_metaimage(const std::string &path, const Volume &v, bool compress) {
+void write_metaimage(const std::string &path, const ct::Volume &v, bool compress) {
     const std::string ext = lower_extension(path);
     if (ext != ".mha" && ext != ".mhd")
         throw FileError(path, "unknown MetaImage extension '" + ext + "' (expected .mha or .mhd)");

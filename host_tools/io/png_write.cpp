@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // write_png_u8 (see preview.hpp).
 #include <png.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Windowing of line integrals for previews (see preview.hpp).
 #include "io/preview.hpp"
 

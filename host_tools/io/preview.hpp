@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Previews: line integrals turned into a picture that reads like a radiograph on film, where more
 // attenuation is brighter. A window [low, high] maps linearly to black .. white and clips outside.

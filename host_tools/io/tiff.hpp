@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Single-channel TIFF images: DRRs as 32-bit float line integrals, previews as 16-bit grey.
 // Pixels are row-major, row 0 first (the top row of the picture), column 0 leftmost.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // TiffFile: libtiff handles that report into exceptions (see tiff_file.hpp).
 #include "io/tiff_file.hpp"
 

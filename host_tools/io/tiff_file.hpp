@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Internal to drr_io: an open libtiff handle whose errors and warnings are captured instead of
 // printed, and turned into FileError by fail().

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // read_tiff_image (see tiff.hpp).
 #include <algorithm>
 #include <cstring>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // write_tiff_float and write_tiff_u16 (see tiff.hpp).
 #include <climits>
 #include <cstring>

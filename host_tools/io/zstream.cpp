@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // zlib streaming helpers (see zstream.hpp).
 #include "io/zstream.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // Internal to drr_io: zlib streaming in bounded chunks, so that a large volume is never held twice
 // (compressed and raw) in full beyond what the caller asks for.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // svg_plot / write_svg_plot (see svg_plot.hpp).
 //
 // The document is built as one string by small append_* functions, one per kind of element. All

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // A small, dependency-free SVG scatter/line plot writer for the "error against run time" report:
 // several series of (x, y) points on log or linear axes, optional dashed reference lines (e.g. a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Fuzz targets. Each is built with the ordinary compiler as a replay test (every file of its
 # corpus, tests/fuzz/corpus/<name>/: the seeds, a minimised copy of the fuzzing work corpus and
 # every crash ever found, run on every build), and with DRR_BUILD_FUZZERS (clang; toolchain/fuzz.sh)

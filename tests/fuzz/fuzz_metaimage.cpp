@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the MetaImage reader on any bytes. The input is written to a file of its own
 // (the reader takes a path: LOCAL data, zlib streams and the size checks all run as for a real
 // file); it must give a volume or a FileError, nothing else: no crash, no other exception, no
@@ -21,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
         drr::fuzz::expect(bool(out), "cannot write the input file");
     }
     try {
-        const drr::io::Volume v = drr::io::read_metaimage(path);
+        const drr::ct::Volume v = drr::io::read_metaimage(path);
         // What it accepted is consistent: the voxels the dims say, finite positive spacing, a
         // finite origin.
         std::size_t count = 1;
@@ -31,9 +32,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, std::size_t size) {
             drr::fuzz::expect(std::isfinite(v.origin_mm[a]), "accepted a non-finite origin");
             count *= std::size_t(v.dims[a]);
         }
-        drr::fuzz::expect(count == (v.kind == drr::io::VoxelKind::i16 ? v.i16.size() : v.f32.size()),
+        drr::fuzz::expect(count == (v.kind == drr::ct::VoxelKind::i16 ? v.i16.size() : v.f32.size()),
                           "voxel count differs from the dims");
-        drr::fuzz::count_accepted(v.kind == drr::io::VoxelKind::i16 ? "metaimage i16 volume" : "metaimage f32 volume");
+        drr::fuzz::count_accepted(v.kind == drr::ct::VoxelKind::i16 ? "metaimage i16 volume" : "metaimage f32 volume");
     } catch (const drr::io::FileError &) {
         // refused, with a message: what a bad file must get
     }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the C API's argument checking on the render path, with every field of every
 // struct taken raw from the input (NaN, infinities, huge and negative values, unknown codes):
 // configuration, volume, isocentre, views (raw and from the gantry shorthand), pose, method and

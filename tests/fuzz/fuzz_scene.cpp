@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the scene parser on any text. It must give a scene or a std::runtime_error (whose
 // message names the file and the key), never a crash or another exception; a scene it accepts
 // must give a configuration the library takes.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzz target: the slab validator. A context with a small CT and view holds one real slab built
 // once; each input either is a blob of its own (raw bytes), or corrupts that real slab: bytes of
 // its payload, with the checksums made right again (so that what lies past them, the samples'

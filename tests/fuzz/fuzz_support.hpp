@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #pragma once
 // What the fuzz targets share: a check that aborts (libFuzzer and the replay driver report it as
 // a crash), a reader of fixed-size values from the input, and a context in aligned memory.

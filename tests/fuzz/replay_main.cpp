@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Replays fuzz inputs without libFuzzer: every file named on the command line, or found in a
 // folder named there, is passed to LLVMFuzzerTestOneInput once. A crash or abort fails the run;
 // ctest runs this on every seed corpus and every kept crash (tests/fuzz/corpus/<target>/).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: Apache-2.0 */
 /*
  * drr.h - Digitally Reconstructed Radiographs in fixed memory.
  *
@@ -31,7 +32,7 @@
  *   Every call returns a drr_status: DRR_OK (0) or a negative code. A failing call changes no
  *   output and no state. Status values are never renumbered.
  *
- * Frames and units (see README.md, "Conventions")
+ * Frames and units (see docs/conventions.md)
  *   Lengths in mm, angles in degrees. CT frame: voxel (i, j, k) is centred at
  *   origin + D (i*sx, j*sy, k*sz), D the volume's direction (the identity unless given);
  *   memory order i fastest. Room frame: isocentre at the origin, IEC 61217 fixed axes.
@@ -51,7 +52,7 @@ extern "C" {
 #endif
 
 #define DRR_VERSION_MAJOR 0
-#define DRR_VERSION_MINOR 5
+#define DRR_VERSION_MINOR 6
 #define DRR_VERSION_PATCH 0
 /* MAJOR * 10000 + MINOR * 100 + PATCH, as drr_version_number() returns it. */
 #define DRR_VERSION_NUMBER (DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH)
@@ -69,7 +70,7 @@ extern "C" {
  * size (cols * pitch, rows * pitch) must not exceed it, and voxel spacings must be at least
  * DRR_MIN_SPACING_MM (DRR_ERR_ARGUMENT otherwise). Rays then stay within a few times
  * DRR_MAX_COORDINATE_MM in the CT frame, the range for which the exact walk's fixed-point
- * arithmetic is shown to be exact (lib/core/siddon.cpp). */
+ * arithmetic is shown to be exact (lib/drr/siddon/siddon.cpp). */
 #define DRR_MAX_COORDINATE_MM 1.0e6
 #define DRR_MIN_SPACING_MM 1.0e-3
 /* Largest attenuation a voxel may have, per mm (lead at 100 keV has about 6): a float32 mu above
@@ -100,7 +101,8 @@ typedef int32_t drr_status;
 #define DRR_ERR_ARGUMENT (-1)    /* NULL pointer, zero or negative size, unknown enum value, wrong struct_size,
                                     a number outside the limits below */
 #define DRR_ERR_MEMORY (-2)      /* a buffer is smaller than the call needs */
-#define DRR_ERR_ALIGNMENT (-3)   /* context memory not DRR_CONTEXT_ALIGNMENT-byte aligned */
+#define DRR_ERR_ALIGNMENT (-3)   /* context memory not DRR_CONTEXT_ALIGNMENT-byte aligned, a borrowed slab
+                                    not DRR_SLAB_ALIGNMENT-byte aligned */
 #define DRR_ERR_STATE (-4)       /* call out of order: no context, no volume, or the view was never set */
 #define DRR_ERR_RANGE (-5)       /* pose outside what a slab or the search space covers; a value
                                     beyond what the library can represent (attenuation) */
@@ -185,7 +187,7 @@ typedef struct drr_calibration_point {
  * where e_i, e_j, e_k are the columns of `direction`: the voxel axes in the CT frame. A CT read
  * from DICOM or MetaImage has its axes in the patient frame (LPS); the caller composes them with
  * the patient setup (head or feet first, supine or prone) into `direction`, `origin_mm` and the
- * isocentre, so that the pose stays a correction in the room (README.md, "Frames"). */
+ * isocentre, so that the pose stays a correction in the room (docs/conventions.md, "Frames"). */
 typedef struct drr_volume {
     uint32_t struct_size;      /* in: sizeof(drr_volume), so that old and new callers are told apart
                                   (DRR_ERR_ARGUMENT otherwise); zero the rest before filling it */
@@ -448,8 +450,9 @@ typedef struct drr_slab_info {
 DRR_NODISCARD drr_status drr_slab_checksum(const void *data, size_t bytes, uint64_t *out);
 
 /*
- * Fingerprint of the context's CT (dimensions, spacing, origin, voxel type and bytes, mu of
- * water, air threshold): what a slab records to be refused for any other CT. Needs
+ * Fingerprint of the context's CT (dimensions, spacing, origin, the direction when it is not the
+ * identity, voxel type and bytes, mu of water, air threshold, the calibration curve's points):
+ * what a slab records to be refused for any other CT. Needs
  * DRR_FEATURE_LIGHTFIELD (computed once, in drr_set_volume()) and a volume (else DRR_ERR_STATE).
  */
 DRR_NODISCARD drr_status drr_ct_fingerprint(const drr_context *ctx, uint64_t *out);
@@ -511,14 +514,16 @@ DRR_NODISCARD drr_status drr_slab_read_header(const void *slab, size_t bytes, dr
 
 /*
  * Attaches a slab blob (header + payload, `bytes` long, DRR_SLAB_ALIGNMENT aligned) to view
- * `view`, borrowed: it must stay valid and unchanged while attached. Checks, in order: the header
- * as drr_slab_read_header() does, a whole slab (shard_count 1, else DRR_ERR_FORMAT), its length,
+ * `view`, borrowed: it must stay valid and unchanged while attached. Checks, in order: the
+ * context (DRR_ERR_STATE), DRR_FEATURE_LIGHTFIELD (DRR_ERR_UNSUPPORTED), the view index (negative:
+ * DRR_ERR_ARGUMENT, max_views or more: DRR_ERR_CAPACITY), a volume and the view set
+ * (DRR_ERR_STATE), `slab` (NULL: DRR_ERR_ARGUMENT) and its alignment (DRR_ERR_ALIGNMENT), the
+ * header as drr_slab_read_header() does, a whole slab (shard_count 1, else DRR_ERR_FORMAT), its length,
  * which must be exactly DRR_SLAB_HEADER_BYTES + payload_bytes (shorter: DRR_ERR_TRUNCATED; longer:
  * DRR_ERR_FORMAT), the payload checksum (DRR_ERR_CHECKSUM, one pass over the payload), the
  * samples (finite and >= 0, else DRR_ERR_FORMAT; one more pass), then that it was made for this
  * CT (fingerprint), isocentre and view, with geometry derived from that view (DRR_ERR_MISMATCH).
  * On any failure nothing is attached and an earlier slab stays.
- * Needs DRR_FEATURE_LIGHTFIELD, a volume and the view set (DRR_ERR_STATE).
  * drr_set_volume() detaches slabs made for another CT or isocentre, drr_set_view() a view's slab
  * made for another view.
  */
@@ -582,6 +587,16 @@ DRR_NODISCARD drr_status drr_detach_slab(drr_context *ctx, int32_t view);
 #define DRR_REGISTER_DEGENERATE 5        /* a radiograph without contrast, or no defined similarity at
                                             the start pose (e.g. outside the slab) */
 
+/* Why the pose found should not be trusted (drr_register_result.doubts, since 0.6): a controller
+ * moves the couch only when doubts is 0. */
+#define DRR_DOUBT_OUTCOME (1u << 0)        /* outcome is not DRR_REGISTER_CONVERGED */
+#define DRR_DOUBT_LOW_SIMILARITY (1u << 1) /* similarity below params.min_similarity: a wrong optimum
+                                              (another vertebra) or radiographs that do not fit */
+#define DRR_DOUBT_BEYOND_SEARCH (1u << 2)  /* the coarse stage found its pose beyond a bound of
+                                              `search` and the search after it (from the nearest pose
+                                              inside) ended on that bound: the patient may lie beyond
+                                              what the slabs cover */
+
 typedef struct drr_register_params {
     uint32_t struct_size;           /* in: sizeof(drr_register_params) */
     int32_t measure;                /* in: DRR_MEASURE_* */
@@ -613,6 +628,22 @@ typedef struct drr_register_params {
     double (*clock)(void *user);    /* in: the controller's clock in seconds (the library reads no
                                        clock of its own: it makes no system calls), or NULL */
     void *clock_user;               /* in: passed to clock */
+    /* A coarse stage before the search (since 0.6), for starts far from the truth and light-field
+     * registrations that may start beyond their slabs' coverage: a search on the coarsest level
+     * (the binned images of level levels-1, or the full ones with one level) rendered with a ray
+     * caster inside wider bounds, from `start`; the search above then starts from the pose it
+     * found, clamped into `search`, at the steps a level below the coarsest starts with. */
+    int32_t coarse_method;          /* in: 0: no coarse stage; else DRR_METHOD_SIDDON or
+                                       DRR_METHOD_TRILINEAR, configured (else DRR_ERR_UNSUPPORTED) */
+    drr_search_space coarse_search; /* in: with a coarse stage, its bounds: lo <= hi, finite, poses
+                                       drr_render() takes (commonly wider than `search`) */
+    int32_t coarse_max_evaluations; /* in: with a coarse stage, its share of max_evaluations: at
+                                       least 1, and less than max_evaluations (minus the firmness
+                                       probes' DRR_FIRMNESS_EVALUATIONS when asked for) */
+    double min_similarity;          /* in (since 0.6): the similarity below which the pose found is
+                                       doubted (DRR_DOUBT_LOW_SIMILARITY): what the controller's own
+                                       images give at the truth, less a margin, found at commissioning
+                                       (drr-capture-range measures it); finite; 0: not checked */
 } drr_register_params;
 
 typedef struct drr_register_result {
@@ -620,6 +651,7 @@ typedef struct drr_register_result {
     double similarity;    /* mean similarity of the views at pose */
     int32_t evaluations;  /* poses evaluated, at every level (firmness probes included) */
     int32_t coarse_evaluations; /* of which on binned images (a quarter of the pixels or fewer) */
+    int32_t stage_evaluations;  /* of which in the coarse stage (0 without one) */
     int32_t drrs;         /* DRRs rendered */
     double seconds;       /* by the caller's clock; 0 without one */
     int32_t outcome;      /* DRR_REGISTER_* */
@@ -644,6 +676,9 @@ typedef struct drr_register_result {
                              less than 1/25 as firmly as the firmest one: known at least 5 times
                              less precisely. Fixed parameters (lo == hi) are never weak nor at a
                              bound. */
+    uint32_t doubts;      /* DRR_DOUBT_* bits (since 0.6): 0 when nothing the library knows speaks
+                             against the pose. `weak` is not a doubt: a direction held less firmly
+                             than the others (ry of two views in one gantry plane) is still held */
 } drr_register_result;
 
 /*
@@ -658,10 +693,13 @@ typedef struct drr_register_result {
  * (DRR_ERR_UNSUPPORTED), mutual information needs histogram_bins; the volume and views set, and
  * with DRR_METHOD_LIGHTFIELD each view's slab attached (DRR_ERR_STATE). `out` is written on DRR_OK
  * only; a degenerate input is DRR_OK with outcome DRR_REGISTER_DEGENERATE. Cost: at most
- * max_evaluations * views DRRs and as many similarity evaluations (the firmness probes included; an
- * evaluation on a level binned 2^l x 2^l renders and compares 4^l times fewer pixels), plus per
- * level and view one binning of the radiograph (a Sobel pass too for gradient correlation) and one
- * similarity that checks its contrast; no allocation.
+ * max_evaluations * views DRRs and as many similarity evaluations (the firmness probes and the
+ * coarse stage's at most coarse_max_evaluations included; an evaluation on a level binned
+ * 2^l x 2^l renders and compares 4^l times fewer pixels, with the coarse stage's method on its
+ * level), plus per level and view one binning of the radiograph (a Sobel pass too for gradient
+ * correlation) and one similarity that checks its contrast; no allocation. A coarse stage needs
+ * its ray caster configured and nothing else: the context is sized as without it. The result's
+ * size follows params->struct_size: a caller whose params are of this version has its result too.
  */
 DRR_NODISCARD drr_status drr_register(drr_context *ctx, const float *const radiographs[],
                                       const drr_register_params *params, const drr_pose *start,

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Writes the render target's hand-made seeds that reach accepted renders (corpus/render/accepted-*):
 a small CT, a raw view and a gantry view, and renders of both with both methods. The layout is
 the one fuzz_render.cpp reads, front to back. Usage: tests/fuzz/tools/make_render_seeds.py"""

@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: Apache-2.0
+// Rows of a Siddon image (siddon_packet.hpp, siddon_image_row): packets of walks in lockstep where
+// the packet walk runs, else one walk per pixel. Both give the same bits.
+#include <algorithm>
+#include <cstdint>
+
+#include "drr/siddon/siddon.hpp"
+#include "drr/siddon/siddon_packet.hpp"
+
+namespace drr {
+namespace {
+
+void target_of(const RayFan &fan, int a, int b, double target[3]) {
+    const Vec3 p = fan.pixel(a, b);
+    target[0] = p.x();
+    target[1] = p.y();
+    target[2] = p.z();
+}
+
+// Pixels a0..a1-1 of image row b, each its own Siddon walk.
+void scalar_row(const VoxelGrid &grid, const IndexBox &clip, const RayFan &fan, const double source[3], int b, int a0,
+                int a1, float *row) {
+    for (int a = a0; a < a1; ++a) {
+        double target[3];
+        target_of(fan, a, b, target);
+        row[a] = float(siddon_line_integral(grid, clip, source, target));
+    }
+}
+
+// The same pixels as packets of Siddon walks in lockstep; rays that miss stay out of the packet.
+void packet_row(const VoxelGrid &grid, const IndexBox &clip, const RayFan &fan, const double source[3],
+                SiddonPacketRead read, int b, int a0, int a1, float *row) {
+    for (int a = a0; a < a1; a += siddon_packet_rays) {
+        const int count = std::min(siddon_packet_rays, a1 - a);
+        SiddonWalk walks[siddon_packet_rays];
+        int pixel[siddon_packet_rays];
+        int hits = 0;
+        for (int r = 0; r < count; ++r) {
+            double target[3];
+            target_of(fan, a + r, b, target);
+            row[a + r] = 0.0f;
+            if (plan_siddon_walk(grid, clip, source, target, &walks[hits])) pixel[hits++] = a + r;
+        }
+        if (hits == 0) continue;
+        std::int64_t sums[siddon_packet_rays];
+        siddon_hu_packet_sums(static_cast<const std::int16_t *>(grid.voxels), read, walks, hits, sums);
+        for (int h = 0; h < hits; ++h) row[pixel[h]] = float(siddon_integral_from_sum(grid, walks[h], double(sums[h])));
+    }
+}
+
+}  // namespace
+
+void siddon_image_row(const VoxelGrid &grid, const IndexBox &clip, const RayFan &fan, SiddonPacketRead read, int b,
+                      int a0, int a1, float *row) {
+    const double source[3] = {fan.source.x(), fan.source.y(), fan.source.z()};
+    if (read != SiddonPacketRead::none)
+        packet_row(grid, clip, fan, source, read, b, a0, a1, row);
+    else
+        scalar_row(grid, clip, fan, source, b, a0, a1, row);
+}
+
+}  // namespace drr
