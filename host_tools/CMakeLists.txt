@@ -34,17 +34,21 @@ add_executable(drr-register-bench drr_register_bench.cpp report/svg_plot.cpp)
 target_include_directories(drr-register-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-register-bench PRIVATE drr_tool_common CLI11::CLI11)
 
+# Plastimatch as a peer: its drr beside ours (drr-bench), its radiographs of CTs it moved (drr-capture-range).
+add_library(drr_peer STATIC bench/plastimatch_peer.cpp bench/plastimatch_moved.cpp)
+target_link_libraries(drr_peer PUBLIC drr_tool_common)
+
 add_executable(drr-capture-range drr_capture_range.cpp report/svg_plot.cpp)
 target_include_directories(drr-capture-range PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drr-capture-range PRIVATE drr_tool_common CLI11::CLI11)
+target_link_libraries(drr-capture-range PRIVATE drr_peer CLI11::CLI11)
 
 add_executable(drr-sweep drr_sweep.cpp report/svg_plot.cpp)
 target_include_directories(drr-sweep PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(drr-sweep PRIVATE drr_tool_common CLI11::CLI11)
 
-add_executable(drr-bench drr_bench.cpp bench/plastimatch_peer.cpp)
+add_executable(drr-bench drr_bench.cpp)
 target_include_directories(drr-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(drr-bench PRIVATE drr_tool_common CLI11::CLI11)
+target_link_libraries(drr-bench PRIVATE drr_peer CLI11::CLI11)
 
 install(TARGETS drr-render drr-phantom drr-slab drr-register drr-register-bench drr-capture-range drr-sweep drr-bench
   RUNTIME DESTINATION bin)

@@ -87,7 +87,7 @@ int run(const Options &o) {
     g.sid_mm = o.sid;
     g.cols = size[0];
     g.rows = size[1];
-    g.detector_mm = o.detector_mm;
+    g.detector_mm[0] = g.detector_mm[1] = o.detector_mm;
     for (int a = 0; a < 3; ++a) g.isocenter_mm[a] = iso[a];
 
     std::map<int, std::unique_ptr<Session>> sessions;

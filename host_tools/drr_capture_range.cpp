@@ -8,16 +8,21 @@
 // 1 mm); the capture range is the largest initial mTRE up to which every bin succeeds at least
 // 95% of the time. Reports, per method and measure, success by initial-mTRE bin, the capture
 // range, the final mTRE of the successes and the time per registration, as Markdown (stdout), a
-// CSV of the bins, a CSV of every registration and an SVG plot.
+// CSV of the bins, a CSV of every registration and an SVG plot. The radiographs are this
+// library's Siddon DRRs of the truth, or Plastimatch's of the CT that Plastimatch moved to it
+// (--radiographs plastimatch: bench/plastimatch_moved.hpp), through the same detector model.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 
 #include <CLI/CLI.hpp>
 
+#include "bench/plastimatch_moved.hpp"
 #include "common/median.hpp"
 #include "common/parse.hpp"
 #include "common/pose_error.hpp"
@@ -39,6 +44,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Options {
     std::string scene;
+    std::string radiographs = "siddon";  // who renders them: siddon (this library) or plastimatch
+    std::string work_dir;                // Plastimatch's files
     int starts = 200;         // over 0..range_mm
     int beyond_starts = 40;   // over range_mm..beyond_mm
     double range_mm = 20.0;
@@ -239,6 +246,8 @@ int run(const Options &o) {
                                     "--search-deg and --search-mm");
     if (!(o.calibration_mm > 0) || !(o.similarity_margin >= 0 && o.similarity_margin < 1))
         throw std::invalid_argument("a positive --calibration-mm and a --similarity-margin in [0, 1)");
+    if (o.radiographs != "siddon" && o.radiographs != "plastimatch")
+        throw std::invalid_argument("--radiographs must be siddon or plastimatch");
     const Scene scene = o.scene.empty() ? registration_bench_scene() : load_scene(o.scene);
     const int views = int(scene.views.size());
     SlabBuilder builder(scene, scene.threads);
@@ -258,6 +267,23 @@ int run(const Options &o) {
     Session truth_session(register_config(scene, DRR_METHOD_SIDDON, 0));
     truth_session.set_volume(builder.ct.volume, builder.isocenter.data());
     for (int v = 0; v < views; ++v) truth_session.set_view(v, scene.views[std::size_t(v)]);
+    std::unique_ptr<drr::bench::PeerRenderer> peer;
+    if (o.radiographs == "plastimatch") {
+        if (!drr::bench::plastimatch_available())
+            throw std::runtime_error("--radiographs plastimatch: no plastimatch on PATH (apt-get install plastimatch)");
+        const std::string work = o.work_dir.empty()
+                                     ? std::filesystem::temp_directory_path().string() + "/drr-capture-range-peer"
+                                     : o.work_dir;
+        peer = std::make_unique<drr::bench::PeerRenderer>(builder.ct, builder.isocenter, scene.views, work,
+                                                          scene.threads);
+    }
+    // The truth's line integrals in every view, by the renderer of the radiographs.
+    const auto truth_images = [&](const drr_pose &truth) {
+        if (peer) return peer->render(truth);
+        std::vector<std::vector<float>> images(static_cast<std::size_t>(views));
+        for (int v = 0; v < views; ++v) truth_session.render(v, DRR_METHOD_SIDDON, truth, images[std::size_t(v)]);
+        return images;
+    };
     const auto draw_starts = [&](int n, double lo, double hi, std::mt19937_64 &random, std::vector<Start> *out,
                                  Progress *progress) {
         for (int k = 0; k < n; ++k) {
@@ -269,11 +295,11 @@ int run(const Options &o) {
             const double target = lo + (hi - lo) * (k + std::uniform_real_distribution<double>(0.0, 1.0)(random)) / n;
             s.start = start_at(s.truth, target, radius, points, builder.isocenter, search, random);
             s.initial_mtre = mtre(s.start, s.truth, points, builder.isocenter);
+            const std::vector<std::vector<float>> images = truth_images(s.truth);
             for (int v = 0; v < views; ++v) {
-                std::vector<float> p;
-                truth_session.render(v, DRR_METHOD_SIDDON, s.truth, p);
                 const drr_view &view = scene.views[std::size_t(v)];
-                s.radiographs.push_back(simulate_radiograph(p, view.cols, view.rows, o.photons, random));
+                s.radiographs.push_back(
+                    simulate_radiograph(images[std::size_t(v)], view.cols, view.rows, o.photons, random));
             }
             out->push_back(std::move(s));
             if (progress) progress->advance(1);
@@ -380,7 +406,11 @@ int run(const Options &o) {
     }
     if (cases.is_open() && !cases) throw std::runtime_error(o.cases + ": write failed");
     const std::string heading =
-        "### Capture range\n\n" + builder.ct.description + format(", %d views; truths uniform in the scene's search "
+        "### Capture range\n\n" + builder.ct.description +
+        (peer ? std::string(", radiographs rendered by Plastimatch (drr -i exact) of the CT it moved to the truth "
+                            "(convert --xf, linear)")
+              : std::string(", radiographs rendered by this library's Siddon")) +
+        format(", %d views; truths uniform in the scene's search "
                                                                "space (+-%.0f deg, +-%.0f mm); ",
                                                                views, scene.search.hi[0], scene.search.hi[3]) +
         format("%d starts over initial mTRE 0-%.0f mm and %d over %.0f-%.0f mm, each in a random direction of the "
@@ -416,6 +446,11 @@ int main(int argc, char **argv) {
         "over 0..--range-mm and --range-mm..--beyond-mm in random directions; success at final mTRE < 2 mm."};
     app.add_option("--scene", o.scene, "scene file (default: two 256^2 views at +-45 degrees of the torso phantom)")
         ->check(CLI::ExistingFile);
+    app.add_option("--radiographs", o.radiographs,
+                   "who renders the truth's radiographs: siddon (this library) or plastimatch (its drr of the CT "
+                   "moved by its convert --xf)")
+        ->capture_default_str();
+    app.add_option("--work-dir", o.work_dir, "folder for Plastimatch's files (default: in the temporary folder)");
     app.add_option("--starts", o.starts, "starts over initial mTRE 0..--range-mm")
         ->capture_default_str()
         ->check(CLI::Range(1, 100000));

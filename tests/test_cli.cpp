@@ -877,6 +877,28 @@ TEST_CASE("drr-capture-range starts each registration in its slice of initial mT
     CHECK(mentions(refused, "positive --range-mm, --bin-mm"));
 }
 
+TEST_CASE("drr-capture-range registers radiographs that Plastimatch rendered of the CT it moved") {
+    if (std::system("command -v plastimatch >/dev/null 2>&1") != 0) {
+        MESSAGE("plastimatch is not installed: skipped (toolchain/setup.sh --with-plastimatch)");
+        return;
+    }
+    LightFieldScene lf;
+    const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));
+    const Result bench = run(capture_range_tool + " --scene " + two + " --radiographs plastimatch --work-dir " +
+                             lf.dir / "peer" +
+                             " --starts 4 --beyond-starts 0 --range-mm 6 --bin-mm 6 --measures ncc --levels 1"
+                             " --max-evaluations 400 --calibration-starts 0 --cases " + lf.dir / "cases.csv");
+    REQUIRE_MESSAGE(bench.exit_code == 0, bench.output);
+    CHECK(mentions(bench, "radiographs rendered by Plastimatch"));
+    // Truths up to 5 degrees and 10 mm from the identity: a sign or axis the two programs did not
+    // share would leave the registrations tens of mm off; every one must end within 2 mm.
+    CHECK(mentions(bench, "| siddon, ncc | 100% (4) |"));
+    CHECK(fs::exists(lf.dir / "peer/moved.mha"));
+    const Result refused = run(capture_range_tool + " --scene " + two + " --radiographs other --starts 1");
+    CHECK(refused.exit_code != 0);
+    CHECK(mentions(refused, "--radiographs must be siddon or plastimatch"));
+}
+
 TEST_CASE("drr-register-bench reports every method and measure it ran, in Markdown and CSV") {
     LightFieldScene lf;
     const std::string two = lf.write_scene("two.json", "", gantry_view(-45) + ", " + gantry_view(45));

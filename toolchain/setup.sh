@@ -18,7 +18,7 @@ packages=(
 )
 while (($# > 0)); do
   case "$1" in
-    --with-plastimatch) packages+=(plastimatch) ;;            # the peer drr-bench compares against
+    --with-plastimatch) packages+=(plastimatch) ;;            # the peer: drr-bench, drr-capture-range --radiographs, tests
     --cross) packages+=("g++-$2" qemu-user); shift ;;         # toolchain/cross.sh
     *) echo "setup: unknown option $1" >&2; exit 2 ;;
   esac

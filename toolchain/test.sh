@@ -33,7 +33,8 @@ summary() {
 }
 trap summary EXIT
 
-pass "set-up: Debian packages" "$root/toolchain/setup.sh" --cross aarch64-linux-gnu --cross arm-linux-gnueabihf
+# Plastimatch too: the tests check its radiographs of the CTs it moves against ours (test_peer, test_cli).
+pass "set-up: Debian packages" "$root/toolchain/setup.sh" --with-plastimatch --cross aarch64-linux-gnu --cross arm-linux-gnueabihf
 if command -v ccache >/dev/null; then ccache --zero-stats >/dev/null; fi
 
 pass "g++: build" env CC=gcc CXX=g++ "$root/toolchain/build.sh" "$root/build-gcc"

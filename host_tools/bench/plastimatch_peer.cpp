@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 namespace drr::bench {
@@ -24,8 +25,8 @@ drr_view plastimatch_view(const PeerGeometry &g, double angle_deg) {
     view.detector_v[0] = 0.0;
     view.detector_v[1] = 0.0;
     view.detector_v[2] = -1.0;
-    view.pixel_mm[0] = g.detector_mm / g.cols;
-    view.pixel_mm[1] = g.detector_mm / g.rows;
+    view.pixel_mm[0] = g.detector_mm[0] / g.cols;
+    view.pixel_mm[1] = g.detector_mm[1] / g.rows;
     view.cols = g.cols;
     view.rows = g.rows;
     return view;
@@ -34,13 +35,15 @@ drr_view plastimatch_view(const PeerGeometry &g, double angle_deg) {
 bool plastimatch_available() { return std::system("command -v plastimatch >/dev/null 2>&1") == 0; }
 
 std::optional<PeerRun> run_plastimatch(const std::string &ct_path, const PeerGeometry &g, double angle_deg,
-                                       int threads, const std::string &work_dir) {
+                                       int threads, const std::string &work_dir, PeerValues values) {
     const double pi = 3.14159265358979323846;
     std::ostringstream cmd;
+    cmd << std::setprecision(12);
     // 1.9.4 reads -y in radians (its -N step in degrees); -r and -z are columns then rows.
     cmd << "cd '" << work_dir << "' && OMP_NUM_THREADS=" << threads << " plastimatch drr -A cpu -i exact -t raw"
+        << (values == PeerValues::raw ? " -P none" : "")
         << " --sad " << g.sad_mm << " --sid " << g.sid_mm << " -r \"" << g.cols << ' ' << g.rows << "\""
-        << " -z \"" << g.detector_mm << ' ' << g.detector_mm << "\"" << " -o \"" << g.isocenter_mm[0] << ' '
+        << " -z \"" << g.detector_mm[0] << ' ' << g.detector_mm[1] << "\"" << " -o \"" << g.isocenter_mm[0] << ' '
         << g.isocenter_mm[1] << ' ' << g.isocenter_mm[2] << "\"" << " -y " << angle_deg * pi / 180.0
         << " -a 1 -I '" << ct_path << "' -O peer 2>&1";
     FILE *pipe = popen(cmd.str().c_str(), "r");

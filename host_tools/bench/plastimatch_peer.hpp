@@ -15,7 +15,7 @@ struct PeerGeometry {
     double sid_mm = 1500.0;
     int cols = 512;
     int rows = 512;
-    double detector_mm = 400.0;  // square detector side
+    double detector_mm[2] = {400.0, 400.0};  // detector size along a row (cols) and along a column (rows)
     double isocenter_mm[3] = {0.0, 0.0, 0.0};
 };
 
@@ -32,9 +32,14 @@ struct PeerRun {
     std::vector<float> pixels;  // line integrals (its output x 10: it works in cm), row 0 first
 };
 
+// What the peer makes of the voxels: its own HU-to-mu conversion (`-P preprocess`, its default:
+// 0 at or below -800 HU, else 0.022 (1 + HU / 1000) per mm), or the values as mu per mm (`-P none`).
+enum class PeerValues { hu_preprocess, raw };
+
 // Runs `plastimatch drr -i exact` on `ct_path` with OMP_NUM_THREADS=threads in `work_dir`.
 // Returns nothing when the program fails or its output cannot be read.
 std::optional<PeerRun> run_plastimatch(const std::string &ct_path, const PeerGeometry &g, double angle_deg,
-                                       int threads, const std::string &work_dir);
+                                       int threads, const std::string &work_dir,
+                                       PeerValues values = PeerValues::hu_preprocess);
 
 }  // namespace drr::bench
