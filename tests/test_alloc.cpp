@@ -7,9 +7,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <limits>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <malloc.h>
 #include <new>
 #include <vector>
@@ -395,7 +396,12 @@ TEST_CASE("After init, a light-field registration from a start beyond its slabs 
         p.coarse_method = DRR_METHOD_SIDDON;
         p.coarse_search = wide_space;
         p.coarse_max_evaluations = 1000;
-        const drr_pose far_start{-5.0, 4.0, 3.5, -8.0, 7.0, -6.5};  // every parameter outside the slabs
+        // Every parameter outside the slabs, and the isocentre alone 20 mm from where the truth puts it.
+        const drr_pose far_start{-5.0, 4.0, 3.5, -11.0, 10.2, -11.4};
+        const double off_mm = std::sqrt((far_start.tx_mm - truth.tx_mm) * (far_start.tx_mm - truth.tx_mm) +
+                                        (far_start.ty_mm - truth.ty_mm) * (far_start.ty_mm - truth.ty_mm) +
+                                        (far_start.tz_mm - truth.tz_mm) * (far_start.tz_mm - truth.tz_mm));
+        REQUIRE(off_mm >= 20.0);
         drr_register_result result;
         const long calls = heap_calls_during([&] {
             CHECK(drr_register(mem.ctx, radiographs, &p, &far_start, &result) == DRR_OK);
@@ -403,6 +409,14 @@ TEST_CASE("After init, a light-field registration from a start beyond its slabs 
             CHECK(result.outcome == DRR_REGISTER_CONVERGED);
         });
         CHECK_MESSAGE(calls == 0, threads, " threads: ", calls, " heap calls after init");
+        // And it found the truth, as closely as this small phantom's coarse slabs (8 mm / 2 mm
+        // sampling, 3 mm pixels) let the light field (found 0.15-0.3 degrees, 0-0.1 mm off).
+        CHECK(std::abs(result.pose.rx_deg - truth.rx_deg) < 0.5);
+        CHECK(std::abs(result.pose.ry_deg - truth.ry_deg) < 0.5);
+        CHECK(std::abs(result.pose.rz_deg - truth.rz_deg) < 0.5);
+        CHECK(std::abs(result.pose.tx_mm - truth.tx_mm) < 0.5);
+        CHECK(std::abs(result.pose.ty_mm - truth.ty_mm) < 0.5);
+        CHECK(std::abs(result.pose.tz_mm - truth.tz_mm) < 0.5);
         for (unsigned char *blob : owned) std::free(blob);
     }
 }
