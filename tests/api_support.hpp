@@ -151,4 +151,31 @@ inline const double *origin_point() {
     return zero;
 }
 
+// Light-field NCC registration of two views inside `slab_space`, after a Siddon coarse stage over
+// `wide_space`: best-neighbour, two levels, firmness on; final steps `final_deg` / `final_mm`.
+inline drr_register_params staged_register_params(const drr_search_space &slab_space,
+                                                  const drr_search_space &wide_space, double final_deg,
+                                                  double final_mm, int32_t max_evaluations,
+                                                  int32_t coarse_max_evaluations) {
+    drr_register_params p;
+    std::memset(&p, 0, sizeof p);
+    p.struct_size = sizeof p;
+    p.measure = DRR_MEASURE_NCC;
+    p.method = DRR_METHOD_LIGHTFIELD;
+    p.views = 2;
+    p.search = slab_space;
+    for (int k = 0; k < 6; ++k) {
+        p.initial_step[k] = k < 3 ? 2.0 : 4.0;
+        p.final_step[k] = k < 3 ? final_deg : final_mm;
+    }
+    p.optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
+    p.levels = 2;
+    p.firmness = 1;
+    p.max_evaluations = max_evaluations;
+    p.coarse_method = DRR_METHOD_SIDDON;
+    p.coarse_search = wide_space;
+    p.coarse_max_evaluations = coarse_max_evaluations;
+    return p;
+}
+
 }  // namespace drr::test

@@ -378,24 +378,7 @@ TEST_CASE("After init, a light-field registration from a start beyond its slabs 
             REQUIRE(drr_render(mem.ctx, v, DRR_METHOD_SIDDON, &truth, images[v].data(), images[v].size()) == DRR_OK);
         }
         const float *radiographs[2] = {images[0].data(), images[1].data()};
-        drr_register_params p;
-        std::memset(&p, 0, sizeof p);
-        p.struct_size = sizeof p;
-        p.measure = DRR_MEASURE_NCC;
-        p.method = DRR_METHOD_LIGHTFIELD;
-        p.views = 2;
-        p.search = slab_space;
-        for (int k = 0; k < 6; ++k) {
-            p.initial_step[k] = k < 3 ? 2.0 : 4.0;
-            p.final_step[k] = k < 3 ? 0.05 : 0.1;
-        }
-        p.optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
-        p.levels = 2;
-        p.firmness = 1;
-        p.max_evaluations = 2000;
-        p.coarse_method = DRR_METHOD_SIDDON;
-        p.coarse_search = wide_space;
-        p.coarse_max_evaluations = 1000;
+        const drr_register_params p = staged_register_params(slab_space, wide_space, 0.05, 0.1, 2000, 1000);
         // Every parameter outside the slabs, and the isocentre alone 20 mm from where the truth puts it.
         const drr_pose far_start{-5.0, 4.0, 3.5, -11.0, 10.2, -11.4};
         const double off_mm = std::sqrt((far_start.tx_mm - truth.tx_mm) * (far_start.tx_mm - truth.tx_mm) +

@@ -62,25 +62,7 @@ struct Scene {
 
 // Light field inside the slabs' space, two levels, and a Siddon stage over the wide space.
 drr_register_params staged_params() {
-    drr_register_params p;
-    std::memset(&p, 0, sizeof p);
-    p.struct_size = sizeof p;
-    p.measure = DRR_MEASURE_NCC;
-    p.method = DRR_METHOD_LIGHTFIELD;
-    p.views = 2;
-    p.search = slab_space;
-    for (int k = 0; k < 6; ++k) {
-        p.initial_step[k] = k < 3 ? 2.0 : 4.0;
-        p.final_step[k] = k < 3 ? 0.02 : 0.04;
-    }
-    p.optimizer = DRR_OPTIMIZER_BEST_NEIGHBOUR;
-    p.levels = 2;
-    p.firmness = 1;
-    p.max_evaluations = 3000;
-    p.coarse_method = DRR_METHOD_SIDDON;
-    p.coarse_search = wide_space;
-    p.coarse_max_evaluations = 1500;
-    return p;
+    return staged_register_params(slab_space, wide_space, 0.02, 0.04, 3000, 1500);
 }
 
 double worst_error(const drr_pose &a, const drr_pose &b) {
