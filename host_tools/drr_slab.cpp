@@ -13,6 +13,7 @@
 #include "common/progress.hpp"
 #include "common/scene.hpp"
 #include "common/session.hpp"
+#include "common/slab_accuracy.hpp"
 #include "common/slab_build.hpp"
 #include "common/slab_file.hpp"
 #include "common/tool_main.hpp"
@@ -29,6 +30,9 @@ struct Options {
     std::string shard;  // "K/N"
     bool plan_only = false;
     std::string info;
+    std::string measure;  // a slab file to measure and record in place
+    int check_poses = 40;
+    unsigned seed = 1;
     bool merge = false;
     std::vector<std::string> shard_files;
 };
@@ -67,6 +71,31 @@ std::string shard_path(const std::string &path, int k, int n) {
     return path + ".shard" + std::to_string(k) + "of" + std::to_string(n);
 }
 
+// Below this median PSNR the light field's error is no longer small beside the radiograph's own
+// (the 2005 attenuation-field study reported 43 dB on patient CTs): say so, and where it lies.
+constexpr double low_psnr_db = 45.0;
+
+drr_slab_accuracy measure(SlabBuilder &builder, int view, const SlabBlob &blob, const Options &o) {
+    check(drr_attach_slab(builder.session.context(), view, blob.data(), blob.size()), "drr_attach_slab");
+    const std::vector<drr_pose> poses = accuracy_poses(builder.scene.search, o.check_poses, o.seed);
+    const drr_slab_accuracy accuracy = measure_slab_accuracy(builder.session, view, poses, o.seed);
+    check(drr_detach_slab(builder.session.context(), view), "drr_detach_slab");
+    return accuracy;
+}
+
+void print_accuracy(int view, const drr_slab_accuracy &a) {
+    std::printf("view %d measured on the scene's CT:\n%s", view, describe_accuracy(a).c_str());
+    if (a.psnr_median_db < low_psnr_db) {
+        const double shares[3] = {a.top_bone_edge, a.top_skin_edge, a.top_elsewhere};
+        const char *names[3] = {"on steep steps inside the body (bone, or dense faces seen edge-on)",
+                                "on the body's outline", "away from edges"};
+        const int most = int(std::max_element(shares, shares + 3) - shares);
+        std::printf("note: view %d's median PSNR %.1f dB is below %.0f dB; most of its largest errors lie %s. A finer "
+                    "image-plane spacing (slab.image_mm) lowers them; slab.target_psnr_db lets the planner choose.\n",
+                    view, a.psnr_median_db, low_psnr_db, names[most]);
+    }
+}
+
 int build(const Options &o, const Scene &scene) {
     const int threads = o.threads > 0 ? o.threads : scene.threads;
     SlabBuilder builder(scene, threads);
@@ -102,7 +131,14 @@ int build(const Options &o, const Scene &scene) {
         const std::string path = scene_slab_path(scene, int(k), o.out);
         if (shard_count == 1) {
             const std::vector<unsigned char> payload = encode_payload(samples, &info);
-            write_slab_file(path, info, payload.data());
+            const SlabBlob blob = make_slab_blob(info, payload.data());
+            drr_slab_accuracy accuracy{};
+            accuracy.struct_size = sizeof accuracy;
+            if (o.check_poses > 0) {
+                accuracy = measure(builder, int(k), blob, o);
+                print_accuracy(int(k), accuracy);
+            }
+            write_slab_file(path, info, payload.data(), &accuracy);
             std::printf("wrote %s\n", path.c_str());
         } else {
             // Shards hold float32 (the U16 scale needs the whole slab, which the merge sees) and
@@ -161,20 +197,48 @@ int merge(const Options &o) {
     whole.shard_count = 1;
     const std::vector<unsigned char> payload = encode_payload(samples, &whole);
     write_slab_file(o.out, whole, payload.data());
-    std::printf("merged %d shards into %s (%s, %.1f MiB)\n", count, o.out.c_str(),
-                slab_value_type_name(whole.value_type), mib(whole.payload_bytes + DRR_SLAB_HEADER_BYTES));
+    std::printf("merged %d shards into %s (%s, %.1f MiB); not measured yet: drr-slab --scene SCENE --measure %s\n",
+                count, o.out.c_str(), slab_value_type_name(whole.value_type),
+                mib(whole.payload_bytes + DRR_SLAB_HEADER_BYTES), o.out.c_str());
     return 0;
+}
+
+// Measures a slab file built for one of the scene's views (the one it attaches to) and writes
+// the record into its header.
+int measure_file(const Options &o, const Scene &scene) {
+    if (o.check_poses < 1) throw std::invalid_argument("--measure needs --check-poses of 1 or more");
+    SlabBuilder builder(scene, o.threads > 0 ? o.threads : scene.threads);
+    drr_slab_info info;
+    const SlabBlob blob = read_slab_file(o.measure, &info);
+    for (int k = 0; k < int(scene.views.size()); ++k) {
+        const drr_status status = drr_attach_slab(builder.session.context(), k, blob.data(), blob.size());
+        if (status == DRR_ERR_MISMATCH) continue;
+        check(status, "drr_attach_slab (" + o.measure + ")");
+        check(drr_detach_slab(builder.session.context(), k), "drr_detach_slab");
+        drr_slab_accuracy accuracy = measure(builder, k, blob, o);
+        const drr_slab_accuracy before = read_slab_accuracy_file(o.measure);
+        accuracy.target_psnr_db = before.target_psnr_db;
+        accuracy.target_max_error = before.target_max_error;
+        print_accuracy(k, accuracy);
+        write_slab_accuracy_file(o.measure, accuracy);
+        std::printf("recorded in %s\n", o.measure.c_str());
+        return 0;
+    }
+    throw std::runtime_error(o.measure + ": made for no view of this scene's CT and views (drr_attach_slab: " +
+                             drr_status_string(DRR_ERR_MISMATCH) + ")");
 }
 
 int run(const Options &o) {
     if (!o.info.empty()) {
         std::fputs(describe_slab(read_slab_header_file(o.info)).c_str(), stdout);
+        std::fputs(describe_accuracy(read_slab_accuracy_file(o.info)).c_str(), stdout);
         return 0;
     }
     if (o.merge) return merge(o);
     if (!o.shard_files.empty())
         throw std::invalid_argument("file arguments (" + o.shard_files.front() + ") go with --merge only");
     const Scene scene = o.scene.empty() ? default_scene() : load_scene(o.scene);
+    if (!o.measure.empty()) return measure_file(o, scene);
     if (!(scene.features & DRR_FEATURE_LIGHTFIELD))
         std::fprintf(stderr, "drr-slab: note: the scene's methods do not list lightfield\n");
     const std::string pattern = o.out.empty() ? scene.slab.file : o.out;
@@ -199,6 +263,15 @@ int main(int argc, char **argv) {
     app.add_option("--shard", o.shard, "K/N: build only shard K of N (slices split evenly), as OUT.shardKofN");
     app.add_flag("--plan", o.plan_only, "print the planned slab and context sizes, build nothing");
     app.add_option("--info", o.info, "print the header of this slab file and exit")->check(CLI::ExistingFile);
+    app.add_option("--check-poses", o.check_poses,
+                   "poses at which each built slab is measured against Siddon on the scene's CT (centre, faces, "
+                   "corners, random), recorded in its header; 0: not measured")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 100000));
+    app.add_option("--seed", o.seed, "seed of the random poses and corners measured")->capture_default_str();
+    app.add_option("--measure", o.measure,
+                   "measure this slab file (built for a view of --scene) and write the record into its header")
+        ->check(CLI::ExistingFile);
     app.add_flag("--merge", o.merge, "merge the shard files given after the options into --out (the scene is in them)");
     app.add_option("shards", o.shard_files, "shard files, with --merge");
     return drr::tools::parse_and_run(app, argc, argv, "drr-slab", [&] { return run(o); });

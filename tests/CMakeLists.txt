@@ -34,7 +34,7 @@ endif()
 if(core_tests)
   drr_add_test(test_core SOURCES ${core_tests} LIBS drr_core)
 endif()
-drr_add_test(test_api SOURCES test_api.cpp test_calibration.cpp test_direction.cpp test_errors.cpp test_view_output.cpp test_features.cpp test_register.cpp test_register_stages.cpp test_slab_format.cpp
+drr_add_test(test_api SOURCES test_api.cpp test_calibration.cpp test_direction.cpp test_errors.cpp test_view_output.cpp test_features.cpp test_register.cpp test_register_stages.cpp test_slab_accuracy.cpp test_slab_format.cpp
   test_slab_render.cpp test_stiff_render.cpp LIBS drr::drr)
 # What test_features.cpp expects drr_compiled_features() to say: this build's DRR_WITH_* options,
 # as the bits lib/features.cmake gives them.
@@ -67,7 +67,7 @@ set_tests_properties(c_client PROPERTIES SKIP_RETURN_CODE 77)  # a build without
 # Host-side tests: file formats, tools.
 if(DRR_BUILD_HOST_TOOLS)
   drr_add_test(test_io SOURCES test_io.cpp test_dicom.cpp LIBS drr_io)
-  drr_add_test(test_cli SOURCES test_beam_cli.cpp test_cli.cpp test_orientation.cpp LIBS drr_io)
+  drr_add_test(test_cli SOURCES test_beam_cli.cpp test_cli.cpp test_orientation.cpp LIBS drr_io drr::drr)
   drr_add_test(test_peer SOURCES test_plastimatch.cpp LIBS drr_peer)
   target_compile_definitions(test_cli PRIVATE
     DRR_PHANTOM_EXE="$<TARGET_FILE:drr-phantom>"

@@ -28,6 +28,7 @@ static void expect(int ok, const char *what) {
 static void light_field_client(drr_context *builder, drr_context *ctx, float *image) {
     drr_search_space search = {{-1, -1, -1, -1, -1, -1}, {1, 1, 1, 1, 1, 1}};
     drr_slab_info info;
+    drr_slab_accuracy accuracy;
     drr_pose identity = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     unsigned char *blob = NULL;
     size_t slice, blob_bytes, at;
@@ -47,6 +48,19 @@ static void light_field_client(drr_context *builder, drr_context *ctx, float *im
                DRR_OK,
            "payload checksum");
     expect(drr_slab_write_header(&info, blob, DRR_SLAB_HEADER_BYTES) == DRR_OK, "slab header");
+    /* The accuracy record a commissioning record shows: none yet, then what a builder measured. */
+    memset(&accuracy, 0, sizeof accuracy);
+    accuracy.struct_size = sizeof accuracy;
+    expect(drr_slab_read_accuracy(blob, DRR_SLAB_HEADER_BYTES, &accuracy) == DRR_OK && accuracy.poses == 0,
+           "slab not measured");
+    accuracy.poses = 1;
+    accuracy.reference_method = DRR_METHOD_SIDDON;
+    accuracy.psnr_median_db = accuracy.psnr_worst_db = 50.0;
+    accuracy.area_elsewhere = 1.0;
+    expect(drr_slab_write_accuracy(&accuracy, blob, DRR_SLAB_HEADER_BYTES) == DRR_OK, "accuracy written");
+    accuracy.psnr_median_db = 0.0;
+    expect(drr_slab_read_accuracy(blob, DRR_SLAB_HEADER_BYTES, &accuracy) == DRR_OK && accuracy.psnr_median_db == 50.0,
+           "accuracy read back");
 
     expect(drr_slab_load_begin(ctx, 0, blob_bytes) == DRR_OK, "load begin");
     for (at = 0; at < blob_bytes; at += 1000)

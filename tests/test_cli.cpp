@@ -22,6 +22,7 @@
 
 #include "cli_support.hpp"
 #include "dicom_support.hpp"
+#include "drr/drr.h"
 #include "io/metaimage.hpp"
 #include "io/tiff.hpp"
 
@@ -413,12 +414,20 @@ TEST_CASE("drr-slab writes the same bytes for 1 and 2 threads, and merged shards
         for (std::size_t k : which) command += " " + shards[k];
         return run(command);
     };
+    // A merge has no CT to measure on; --measure then records what the direct build recorded.
+    const auto measured = [&](const std::string &name) {
+        const Result measuring = run(slab_tool + " --scene " + lf.scene + " --measure " + lf.dir / name);
+        REQUIRE_MESSAGE(measuring.exit_code == 0, measuring.output);
+        return lf.dir / name;
+    };
     const Result in_order = merged("merged.slab", {0, 1, 2});
     REQUIRE_MESSAGE(in_order.exit_code == 0, in_order.output);
-    CHECK(same_file_bytes(lf.dir / "merged.slab", one));
+    CHECK_MESSAGE(mentions(in_order, "not measured yet: drr-slab --scene SCENE --measure"), in_order.output);
+    CHECK_FALSE(same_file_bytes(lf.dir / "merged.slab", one));
+    CHECK(same_file_bytes(measured("merged.slab"), one));
     const Result out_of_order = merged("shuffled.slab", {2, 0, 1});
     REQUIRE_MESSAGE(out_of_order.exit_code == 0, out_of_order.output);
-    CHECK(same_file_bytes(lf.dir / "shuffled.slab", one));
+    CHECK(same_file_bytes(measured("shuffled.slab"), one));
 
     const Result missing = merged("missing.slab", {0, 2});
     CHECK(missing.exit_code != 0);
@@ -480,6 +489,90 @@ TEST_CASE("drr-slab --info prints the header, and names the status of a file tha
     const Result cut = run(slab_tool + " --info " + lf.dir / "short.slab");
     CHECK(cut.exit_code != 0);
     CHECK_MESSAGE(mentions(cut, "DRR_ERR_TRUNCATED"), cut.output);
+}
+
+namespace {
+
+// The accuracy record of a slab file, read through drr.h.
+drr_slab_accuracy accuracy_of(const std::string &slab) {
+    const std::string bytes = file_bytes(slab);
+    drr_slab_accuracy accuracy{};
+    accuracy.struct_size = sizeof accuracy;
+    REQUIRE(drr_slab_read_accuracy(bytes.data(), bytes.size(), &accuracy) == DRR_OK);
+    return accuracy;
+}
+
+}  // namespace
+
+// The record must hold what the light field's images and Siddon's are: the test renders the
+// poses drr-slab measures with 13 of them (the search space's centre, then each of its 12 faces'
+// centres: rx low, rx high, ry low, ...) through drr-render and computes the figures itself.
+TEST_CASE("drr-slab measures the slab it built against Siddon on the scene's CT and records it in the header") {
+    LightFieldScene lf;
+    const std::string slab = lf.build("view0.slab", "--check-poses 13");
+    const drr_slab_accuracy a = accuracy_of(slab);
+    REQUIRE(a.poses == 13);
+    CHECK(a.reference_method == DRR_METHOD_SIDDON);
+    CHECK(a.target_psnr_db == 0.0);
+    const double bounds[6] = {5, 5, 5, 10, 10, 10};  // the scene's search space, +-
+    std::vector<double> psnr, errors;
+    double largest = 0.0;
+    for (int p = 0; p < 13; ++p) {
+        Pose pose{};
+        if (p > 0) pose[std::size_t((p - 1) / 2)] = (p % 2 ? -1.0 : 1.0) * bounds[(p - 1) / 2];
+        CAPTURE(pose_text(pose));
+        const std::vector<float> light = lf.image(lf.scene, "--method lightfield --slab " + slab, pose).pixels;
+        const std::vector<float> exact = lf.image(lf.scene, "--method siddon", pose).pixels;
+        errors.push_back(rmse(light, exact));
+        psnr.push_back(20.0 * std::log10(range_of(exact) / errors.back()));
+        for (std::size_t i = 0; i < light.size(); ++i) largest = std::max(largest, std::abs(double(light[i]) - exact[i]));
+    }
+    std::vector<double> sorted_psnr = psnr, sorted_errors = errors;
+    std::sort(sorted_psnr.begin(), sorted_psnr.end());
+    std::sort(sorted_errors.begin(), sorted_errors.end());
+    CHECK(a.psnr_median_db == doctest::Approx(sorted_psnr[6]).epsilon(1e-9));
+    CHECK(a.psnr_worst_db == doctest::Approx(sorted_psnr[0]).epsilon(1e-9));
+    CHECK(a.rmse_median == doctest::Approx(sorted_errors[6]).epsilon(1e-9));
+    CHECK(a.rmse_worst == doctest::Approx(sorted_errors[12]).epsilon(1e-9));
+    CHECK(a.max_abs_error == doctest::Approx(largest).epsilon(1e-9));
+    CHECK(a.psnr_worst_db < a.psnr_median_db);  // the poses differ: not one image measured 13 times
+    // The classes partition the pixels; the largest errors of a coarse slab lie on edges.
+    CHECK(a.area_bone_edge + a.area_skin_edge + a.area_elsewhere == doctest::Approx(1.0));
+    CHECK(a.top_bone_edge + a.top_skin_edge + a.top_elsewhere == doctest::Approx(1.0));
+    CHECK(a.top_bone_edge + a.top_skin_edge > a.area_bone_edge + a.area_skin_edge);
+
+    // --info prints the record; the build printed the same, with the note below 45 dB.
+    const Result info = run(slab_tool + " --info " + slab);
+    REQUIRE_MESSAGE(info.exit_code == 0, info.output);
+    CHECK_MESSAGE(std::regex_search(info.output, std::regex(R"(accuracy\s+13 poses .* against Siddon)")), info.output);
+    const std::vector<std::string> printed =
+        captures(info.output, R"(PSNR median ([0-9.]+) dB, worst ([0-9.]+) dB)");
+    CHECK(std::stod(printed[0]) == doctest::Approx(a.psnr_median_db).epsilon(0.002));
+    CHECK(std::stod(printed[1]) == doctest::Approx(a.psnr_worst_db).epsilon(0.002));
+    const Result again = run(slab_tool + " --scene " + lf.scene + " --check-poses 13 --out " + lf.dir / "again.slab");
+    REQUIRE_MESSAGE(again.exit_code == 0, again.output);
+    CHECK(mentions(again, "view 0 measured on the scene's CT"));
+    CHECK(mentions(again, printed[0]));
+    CHECK(mentions(again, "note: view 0's median PSNR") == (a.psnr_median_db < 45.0));
+
+    // --check-poses 0 records nothing, and --measure records it afterwards, in place.
+    const std::string unmeasured = lf.build("unmeasured.slab", "--check-poses 0");
+    CHECK(accuracy_of(unmeasured).poses == 0);
+    CHECK(mentions(run(slab_tool + " --info " + unmeasured), "not measured"));
+    const Result measuring =
+        run(slab_tool + " --scene " + lf.scene + " --check-poses 13 --measure " + unmeasured);
+    REQUIRE_MESSAGE(measuring.exit_code == 0, measuring.output);
+    CHECK(same_file_bytes(unmeasured, slab));
+    // A slab for another view is refused by --measure, naming the mismatch.
+    const std::string lateral = lf.write_scene("lateral.json", "", gantry_view(90));
+    const Result other = run(slab_tool + " --scene " + lateral + " --measure " + slab);
+    CHECK(other.exit_code != 0);
+    CHECK_MESSAGE(mentions(other, "DRR_ERR_MISMATCH"), other.output);
+    // A byte of the record changed is a corrupt header.
+    write_flipped(slab, lf.dir / "record.slab", 700);
+    const Result corrupt = run(slab_tool + " --info " + lf.dir / "record.slab");
+    CHECK(corrupt.exit_code != 0);
+    CHECK_MESSAGE(mentions(corrupt, "DRR_ERR_CHECKSUM"), corrupt.output);
 }
 
 TEST_CASE("drr-render --method lightfield: close to Siddon in the search space, refusals named, loaded == borrowed") {
@@ -733,7 +826,7 @@ TEST_CASE("drr-slab refuses an --out path without {view} for a scene of several 
 
 // Shards carry the whole slab's value type (their samples are float32), so a merge needs no scene:
 // the shards of an f32 scene merge into the f32 slab a direct build writes.
-TEST_CASE("drr-slab --merge without --scene gives the direct build's bytes") {
+TEST_CASE("drr-slab --merge without --scene gives the direct build's bytes (once measured)") {
     LightFieldScene lf;
     std::string text = file_bytes(lf.scene);
     const std::size_t at = text.find(R"("value_type": "u16")");
@@ -749,6 +842,8 @@ TEST_CASE("drr-slab --merge without --scene gives the direct build's bytes") {
     const Result merged = run(slab_tool + " --merge --out " + lf.dir / "merged.slab" + " " +
                               lf.dir / "part.slab.shard0of2" + " " + lf.dir / "part.slab.shard1of2");
     REQUIRE_MESSAGE(merged.exit_code == 0, merged.output);
+    const Result measured = run(slab_tool + " --scene " + f32_scene + " --measure " + lf.dir / "merged.slab");
+    REQUIRE_MESSAGE(measured.exit_code == 0, measured.output);
     CHECK_MESSAGE(same_file_bytes(lf.dir / "merged.slab", lf.dir / "direct.slab"), merged.output);
 }
 

@@ -123,6 +123,12 @@ TEST_CASE("Without light fields every slab call is DRR_ERR_UNSUPPORTED and write
     Unwritten<drr_slab_info> read;
     CHECK(drr_slab_read_header(blob, sizeof blob, &read.value) == DRR_ERR_UNSUPPORTED);
     CHECK_FALSE(read.written());
+    drr_slab_accuracy accuracy{};
+    accuracy.struct_size = sizeof accuracy;
+    const drr_slab_accuracy accuracy_before = accuracy;
+    CHECK(drr_slab_read_accuracy(blob, sizeof blob, &accuracy) == DRR_ERR_UNSUPPORTED);
+    CHECK(std::memcmp(&accuracy, &accuracy_before, sizeof accuracy) == 0);
+    CHECK(drr_slab_write_accuracy(&accuracy, blob, sizeof blob) == DRR_ERR_UNSUPPORTED);
 
     Unwritten<uint64_t> fingerprint;
     // As a full build answers a context configured without light fields: the pointer first.

@@ -12,6 +12,7 @@
 #include "drr/common/types.hpp"
 #include "drr/common/view_output.hpp"
 #include "drr/lightfield/checksum.hpp"
+#include "drr/lightfield/slab_accuracy.hpp"
 #include "drr/registration/firmness.hpp"
 
 namespace {
@@ -43,7 +44,8 @@ static_assert(DRR_METHOD_SIDDON == int(drr::Method::siddon) && DRR_METHOD_TRILIN
 static_assert(DRR_SLAB_F32 == int(drr::SlabValueType::f32) && DRR_SLAB_F16 == int(drr::SlabValueType::f16) &&
                   DRR_SLAB_U16 == int(drr::SlabValueType::u16) && DRR_SLAB_FORMAT_VERSION == drr::slab_format_version &&
                   DRR_SLAB_HEADER_BYTES == drr::slab_header_bytes && DRR_SLAB_ALIGNMENT == drr::slab_alignment &&
-                  DRR_MAX_SLAB_AXIS_SAMPLES == drr::max_slab_axis_samples,
+                  DRR_MAX_SLAB_AXIS_SAMPLES == drr::max_slab_axis_samples &&
+                  DRR_SLAB_ACCURACY_VERSION == drr::slab_accuracy_version,
               "slab constants must agree");
 static_assert(DRR_MEASURE_NCC == int(drr::Measure::ncc) &&
                   DRR_MEASURE_GRADIENT_CORRELATION == int(drr::Measure::gradient_correlation) &&
@@ -215,6 +217,41 @@ drr::SlabHeader to_core(const drr_slab_info &c) {
     return h;
 }
 
+// The accuracy record's fields in both, in one order.
+template <typename From, typename To>
+void copy_accuracy(const From &a, To *out) {
+    out->poses = a.poses;
+    out->seed = a.seed;
+    out->reference_method = a.reference_method;
+    out->psnr_median_db = a.psnr_median_db;
+    out->psnr_worst_db = a.psnr_worst_db;
+    out->rmse_median = a.rmse_median;
+    out->rmse_worst = a.rmse_worst;
+    out->max_abs_error = a.max_abs_error;
+    out->edge_threshold = a.edge_threshold;
+    out->top_bone_edge = a.top_bone_edge;
+    out->top_skin_edge = a.top_skin_edge;
+    out->top_elsewhere = a.top_elsewhere;
+    out->area_bone_edge = a.area_bone_edge;
+    out->area_skin_edge = a.area_skin_edge;
+    out->area_elsewhere = a.area_elsewhere;
+    out->target_psnr_db = a.target_psnr_db;
+    out->target_max_error = a.target_max_error;
+}
+
+drr_slab_accuracy to_c(const drr::SlabAccuracy &a) {
+    drr_slab_accuracy out{};
+    out.struct_size = sizeof out;
+    copy_accuracy(a, &out);
+    return out;
+}
+
+drr::SlabAccuracy to_core(const drr_slab_accuracy &a) {
+    drr::SlabAccuracy out;
+    copy_accuracy(a, &out);
+    return out;
+}
+
 }  // namespace
 
 extern "C" {
@@ -377,6 +414,29 @@ drr_status drr_slab_read_header(const void *slab, size_t bytes, drr_slab_info *o
     const Status status = drr::read_slab_header(static_cast<const unsigned char *>(slab), bytes, &header);
     if (status == Status::ok) *out = to_c(header);
     return to_c(status);
+}
+
+drr_status drr_slab_read_accuracy(const void *slab, size_t bytes, drr_slab_accuracy *out) {
+    if (slab == nullptr || out == nullptr || out->struct_size != sizeof(drr_slab_accuracy)) return DRR_ERR_ARGUMENT;
+    const auto *header = static_cast<const unsigned char *>(slab);
+    drr::SlabHeader checked;
+    Status status = drr::read_slab_header(header, bytes, &checked);
+    if (status != Status::ok) return to_c(status);
+    drr::SlabAccuracy record;
+    status = drr::read_slab_accuracy(header, &record);
+    if (status == Status::ok) *out = to_c(record);
+    return to_c(status);
+}
+
+drr_status drr_slab_write_accuracy(const drr_slab_accuracy *accuracy, void *slab, size_t bytes) {
+    if (accuracy == nullptr || slab == nullptr || accuracy->struct_size != sizeof(drr_slab_accuracy))
+        return DRR_ERR_ARGUMENT;
+    if (bytes < drr::slab_header_bytes) return DRR_ERR_MEMORY;
+    auto *header = static_cast<unsigned char *>(slab);
+    drr::SlabHeader checked;
+    const Status status = drr::read_slab_header(header, bytes, &checked);
+    if (status != Status::ok) return to_c(status);
+    return to_c(drr::write_slab_accuracy(to_core(*accuracy), header));
 }
 
 drr_status drr_attach_slab(drr_context *ctx, int32_t view, const void *slab, size_t bytes) {

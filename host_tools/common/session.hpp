@@ -38,6 +38,7 @@ public:
     // The volume's voxels are borrowed: keep them alive while the session renders.
     void set_volume(const drr_volume &volume, const double isocenter_ct_mm[3]);
     void set_view(int index, const drr_view &view);
+    const drr_view &view(int index) const { return views_.at(std::size_t(index)); }
     void set_view_output(int index, const drr_view_output &output);
     // Renders into `image`, resized to the view's cols * rows.
     void render(int view, int32_t method, const drr_pose &pose, std::vector<float> &image);

@@ -41,6 +41,15 @@ drr_slab_info check_header(const unsigned char *header, std::size_t bytes, const
     return info;
 }
 
+std::vector<unsigned char> read_header_bytes(const std::string &path) {
+    const std::uint64_t bytes = file_size(path);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) fail(path, "cannot open");
+    std::vector<unsigned char> header(std::size_t(std::min<std::uint64_t>(bytes, DRR_SLAB_HEADER_BYTES)));
+    read_exactly(in, header.data(), header.size(), path);
+    return header;
+}
+
 }  // namespace
 
 void SlabBlob::FreeAligned::operator()(unsigned char *p) const { std::free(p); }
@@ -52,13 +61,8 @@ SlabBlob::SlabBlob(std::size_t bytes) : size_(bytes) {
 }
 
 drr_slab_info read_slab_header_file(const std::string &path) {
-    const std::uint64_t bytes = file_size(path);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) fail(path, "cannot open");
-    std::vector<unsigned char> header(DRR_SLAB_HEADER_BYTES);
-    const std::uint64_t take = bytes < header.size() ? bytes : header.size();
-    read_exactly(in, header.data(), take, path);
-    return check_header(header.data(), std::size_t(take), path);
+    const std::vector<unsigned char> header = read_header_bytes(path);
+    return check_header(header.data(), header.size(), path);
 }
 
 SlabBlob read_slab_file(const std::string &path, drr_slab_info *info) {
@@ -72,10 +76,13 @@ SlabBlob read_slab_file(const std::string &path, drr_slab_info *info) {
     return blob;
 }
 
-void write_slab_file(const std::string &path, drr_slab_info info, const void *payload) {
+void write_slab_file(const std::string &path, drr_slab_info info, const void *payload,
+                     const drr_slab_accuracy *accuracy) {
     check(drr_slab_checksum(payload, std::size_t(info.payload_bytes), &info.payload_checksum), "drr_slab_checksum");
     std::vector<unsigned char> header(DRR_SLAB_HEADER_BYTES);
     check(drr_slab_write_header(&info, header.data(), header.size()), "drr_slab_write_header");
+    if (accuracy != nullptr)
+        check(drr_slab_write_accuracy(accuracy, header.data(), header.size()), "drr_slab_write_accuracy");
     const std::string temporary = path + ".part";
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
@@ -96,6 +103,25 @@ SlabBlob make_slab_blob(drr_slab_info info, const void *payload) {
     check(drr_slab_write_header(&info, blob.data(), DRR_SLAB_HEADER_BYTES), "drr_slab_write_header");
     std::memcpy(blob.data() + DRR_SLAB_HEADER_BYTES, payload, std::size_t(info.payload_bytes));
     return blob;
+}
+
+drr_slab_accuracy read_slab_accuracy_file(const std::string &path) {
+    const std::vector<unsigned char> header = read_header_bytes(path);
+    drr_slab_accuracy accuracy{};
+    accuracy.struct_size = sizeof accuracy;
+    const drr_status status = drr_slab_read_accuracy(header.data(), header.size(), &accuracy);
+    if (status != DRR_OK) fail(path, std::string("accuracy record refused: ") + drr_status_string(status));
+    return accuracy;
+}
+
+void write_slab_accuracy_file(const std::string &path, const drr_slab_accuracy &accuracy) {
+    std::vector<unsigned char> header = read_header_bytes(path);
+    check(drr_slab_write_accuracy(&accuracy, header.data(), header.size()), "drr_slab_write_accuracy (" + path + ")");
+    std::fstream out(path, std::ios::binary | std::ios::in | std::ios::out);
+    if (!out) fail(path, "cannot open for writing");
+    out.write(reinterpret_cast<const char *>(header.data()), std::streamsize(header.size()));
+    out.close();
+    if (!out) fail(path, "write failed");
 }
 
 SlabBlob attach_slab_file(const Session &session, bool loaded, int view, const std::string &path) {

@@ -34,13 +34,22 @@ drr_slab_info read_slab_header_file(const std::string &path);
 // The whole file; the header is checked, the payload is not (drr_attach_slab() does that).
 SlabBlob read_slab_file(const std::string &path, drr_slab_info *info);
 
-// Writes header and payload (info.payload_bytes bytes); fills in the payload checksum. Writes a
-// temporary file next to `path` and renames it, so that a failed build leaves no half slab.
-void write_slab_file(const std::string &path, drr_slab_info info, const void *payload);
+// Writes header (with `accuracy` when given) and payload (info.payload_bytes bytes); fills in the
+// payload checksum. Writes a temporary file next to `path` and renames it, so that a failed build
+// leaves no half slab.
+void write_slab_file(const std::string &path, drr_slab_info info, const void *payload,
+                     const drr_slab_accuracy *accuracy = nullptr);
 
 // A blob in memory as write_slab_file() would write it (checksum filled in): for attaching a
 // slab without a file.
 SlabBlob make_slab_blob(drr_slab_info info, const void *payload);
+
+// The accuracy record of a slab file (poses 0: never measured); throws naming the path and the
+// status when the header or the record is refused.
+drr_slab_accuracy read_slab_accuracy_file(const std::string &path);
+
+// Writes `accuracy` into the header of the slab file at `path`, in place (the payload stays).
+void write_slab_accuracy_file(const std::string &path, const drr_slab_accuracy &accuracy);
 
 class Session;
 

@@ -52,7 +52,7 @@ extern "C" {
 #endif
 
 #define DRR_VERSION_MAJOR 0
-#define DRR_VERSION_MINOR 6
+#define DRR_VERSION_MINOR 7
 #define DRR_VERSION_PATCH 0
 /* MAJOR * 10000 + MINOR * 100 + PATCH, as drr_version_number() returns it. */
 #define DRR_VERSION_NUMBER (DRR_VERSION_MAJOR * 10000 + DRR_VERSION_MINOR * 100 + DRR_VERSION_PATCH)
@@ -264,7 +264,8 @@ uint32_t drr_version_number(void);
  * fewer in a feature-trimmed one. A call of a feature left out returns what it returns for a
  * context configured without the feature (DRR_ERR_UNSUPPORTED once the context and pointers are
  * checked). The slab calls that take no context (drr_slab_checksum(), drr_slab_encode_values(),
- * drr_slab_write_header(), drr_slab_read_header()) return DRR_ERR_UNSUPPORTED in a build without
+ * drr_slab_write_header(), drr_slab_read_header(), drr_slab_write_accuracy(),
+ * drr_slab_read_accuracy()) return DRR_ERR_UNSUPPORTED in a build without
  * light fields once their pointers and lengths are checked.
  */
 uint32_t drr_compiled_features(void);
@@ -511,6 +512,67 @@ DRR_NODISCARD drr_status drr_slab_write_header(const drr_slab_info *info, void *
  * The payload is not read.
  */
 DRR_NODISCARD drr_status drr_slab_read_header(const void *slab, size_t bytes, drr_slab_info *out);
+
+/*
+ * The accuracy record: what the slab builder (drr-slab) measured of the slab it built, so that a
+ * controller's commissioning record can show the accuracy of the slab it was given. The builder
+ * renders poses of the slab's search space (its centre, the centres of its faces, some of its
+ * corners and random poses, from `seed`) with the light field from the slab as encoded and with
+ * the reference method on the same CT, and compares the two images pose by pose. It lives in the
+ * header (bytes 640-783, tagged "DRR-ACCU" and versioned on their own, covered by the header
+ * checksum): a slab without one reads as not measured, a library older than 0.7 attaches a slab
+ * with one as it is, and DRR_SLAB_FORMAT_VERSION stays 1.
+ *
+ * Where the largest errors lie: each reference image's pixels fall in three classes, by its
+ * gradient (central differences, line-integral units per pixel): "skin edge", pixels within one
+ * pixel of the body's outline (where the reference crosses 2% of its largest value); "bone edge",
+ * other pixels whose gradient exceeds edge_threshold (steep steps inside the body: bone, or faces
+ * of dense structures seen edge-on); "elsewhere", the rest. top_* give the classes' shares of each
+ * pose's 1% largest absolute errors, pooled over the poses; area_* their shares of all pixels, to
+ * compare against.
+ */
+#define DRR_SLAB_ACCURACY_VERSION 1
+
+typedef struct drr_slab_accuracy {
+    uint32_t struct_size;     /* in: sizeof(drr_slab_accuracy) (DRR_ERR_ARGUMENT otherwise) */
+    int32_t poses;            /* poses measured, 0 .. 1048576; 0 = not measured, and every field
+                                 below is 0 */
+    uint32_t seed;            /* of the random poses */
+    int32_t reference_method; /* DRR_METHOD_SIDDON (the exact walk) or DRR_METHOD_TRILINEAR */
+    double psnr_median_db;    /* median over the poses of 20 log10(reference range / RMSE); +infinity
+                                 for a pose the light field renders exactly */
+    double psnr_worst_db;     /* the lowest pose's (<= psnr_median_db) */
+    double rmse_median;       /* median RMSE, line-integral units (>= 0) */
+    double rmse_worst;        /* largest RMSE (>= rmse_median) */
+    double max_abs_error;     /* largest |light field - reference| over every pixel of every pose
+                                 (>= rmse_worst) */
+    double edge_threshold;    /* the "bone edge" gradient, line-integral units per pixel (>= 0) */
+    double top_bone_edge, top_skin_edge, top_elsewhere;    /* shares in [0, 1], summing to 1 (all 0
+                                                              when max_abs_error is 0) */
+    double area_bone_edge, area_skin_edge, area_elsewhere; /* shares in [0, 1], summing to 1 */
+    double target_psnr_db;    /* the median PSNR the sampling was chosen for; 0 = none (>= 0) */
+    double target_max_error;  /* the largest error it was chosen for; 0 = none (>= 0) */
+} drr_slab_accuracy;
+
+/*
+ * Reads the accuracy record of a slab's header (the first `bytes` bytes at `slab`; no alignment
+ * needed). out->struct_size must be sizeof(drr_slab_accuracy) (DRR_ERR_ARGUMENT); `out` is written
+ * only on DRR_OK, with poses 0 when the slab was never measured.
+ * Errors: those of drr_slab_read_header() for the header, then DRR_ERR_VERSION for a record of
+ * another DRR_SLAB_ACCURACY_VERSION, DRR_ERR_FORMAT for a record whose fields break the rules above
+ * (or non-zero bytes where no record is tagged).
+ */
+DRR_NODISCARD drr_status drr_slab_read_accuracy(const void *slab, size_t bytes, drr_slab_accuracy *out);
+
+/*
+ * Writes `accuracy` into the header at `slab` (the first `bytes` bytes, at least
+ * DRR_SLAB_HEADER_BYTES, of a header drr_slab_read_header() accepts) and the header checksum
+ * anew; the payload is not touched. poses 0 (and every field 0) removes a record.
+ * Errors: DRR_ERR_ARGUMENT (NULL, another struct_size), DRR_ERR_MEMORY (bytes too few), those of
+ * drr_slab_read_header() for the header, DRR_ERR_FORMAT for a record that breaks the rules above.
+ * The header is untouched on failure.
+ */
+DRR_NODISCARD drr_status drr_slab_write_accuracy(const drr_slab_accuracy *accuracy, void *slab, size_t bytes);
 
 /*
  * Attaches a slab blob (header + payload, `bytes` long, DRR_SLAB_ALIGNMENT aligned) to view

@@ -3,6 +3,7 @@
 // Status::unsupported, as it does for a context configured without DRR_FEATURE_LIGHTFIELD. None of
 // the light-field code is built (features.hpp); drr_slab_checksum() is refused in drr_api.cpp.
 #include "drr/common/context.hpp"
+#include "drr/lightfield/slab_accuracy.hpp"
 #include "drr/lightfield/slab_header.hpp"
 #include "drr/lightfield/slab_values.hpp"
 
@@ -24,6 +25,8 @@ Status Context::detach_slab(int) { return Status::unsupported; }
 
 Status write_slab_header(const SlabHeader &, unsigned char *) { return Status::unsupported; }
 Status read_slab_header(const unsigned char *, std::size_t, SlabHeader *) { return Status::unsupported; }
+Status read_slab_accuracy(const unsigned char *, SlabAccuracy *) { return Status::unsupported; }
+Status write_slab_accuracy(const SlabAccuracy &, unsigned char *) { return Status::unsupported; }
 Status encode_slab_values(const float *, std::size_t, SlabValueType, double, unsigned char *) {
     return Status::unsupported;
 }

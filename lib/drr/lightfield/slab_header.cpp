@@ -7,6 +7,7 @@
 
 #include "drr/common/geometry.hpp"
 #include "drr/lightfield/checksum.hpp"
+#include "drr/lightfield/le_bytes.hpp"
 
 namespace drr {
 namespace {
@@ -14,58 +15,18 @@ namespace {
 constexpr unsigned char magic[8] = {'D', 'R', 'R', '-', 'S', 'L', 'A', 'B'};
 constexpr std::size_t checksum_offset = slab_header_bytes - 8;
 
-// Little-endian field writer and reader over the header bytes; fields() walks the one order.
-class Writer {
+// The header's own fields start after magic, version and header size; the value type is a
+// 32-bit word of its enum.
+class Writer : public le::Writer {
 public:
-    explicit Writer(unsigned char *out) : out_(out) {}
-    void u64(std::uint64_t x) {
-        for (int i = 0; i < 8; ++i) out_[at_++] = static_cast<unsigned char>(x >> (8 * i));
-    }
-    void u32(std::uint32_t x) {
-        for (int i = 0; i < 4; ++i) out_[at_++] = static_cast<unsigned char>(x >> (8 * i));
-    }
-    void i32(const int &x) { u32(static_cast<std::uint32_t>(x)); }
-    void f64(const double &x) {
-        std::uint64_t bits;
-        std::memcpy(&bits, &x, sizeof bits);
-        u64(bits);
-    }
-    void word(const std::uint64_t &x) { u64(x); }
-    void word(const std::uint32_t &x) { u32(x); }
+    explicit Writer(unsigned char *out) : le::Writer(out, 16) {}
     void type(const SlabValueType &t) { u32(static_cast<std::uint32_t>(t)); }
-
-private:
-    unsigned char *out_;
-    std::size_t at_ = 16;  // after magic, version and header size
 };
 
-class Reader {
+class Reader : public le::Reader {
 public:
-    explicit Reader(const unsigned char *in) : in_(in) {}
-    std::uint64_t u64() {
-        std::uint64_t x = 0;
-        for (int i = 7; i >= 0; --i) x = (x << 8) | in_[at_ + std::size_t(i)];
-        at_ += 8;
-        return x;
-    }
-    std::uint32_t u32() {
-        std::uint32_t x = 0;
-        for (int i = 3; i >= 0; --i) x = (x << 8) | in_[at_ + std::size_t(i)];
-        at_ += 4;
-        return x;
-    }
-    void i32(int &x) { x = static_cast<int>(static_cast<std::int32_t>(u32())); }
-    void f64(double &x) {
-        const std::uint64_t bits = u64();
-        std::memcpy(&x, &bits, sizeof x);
-    }
-    void word(std::uint64_t &x) { x = u64(); }
-    void word(std::uint32_t &x) { x = u32(); }
+    explicit Reader(const unsigned char *in) : le::Reader(in, 16) {}
     void type(SlabValueType &t) { t = static_cast<SlabValueType>(static_cast<std::int32_t>(u32())); }
-
-private:
-    const unsigned char *in_;
-    std::size_t at_ = 16;
 };
 
 template <typename Io, typename Header>
@@ -176,6 +137,10 @@ Status check_slab_header(const SlabHeader &h) {
     return Status::ok;
 }
 
+void seal_slab_header(unsigned char *header) {
+    le::put_u64(header + checksum_offset, checksum64(header, checksum_offset));
+}
+
 Status write_slab_header(const SlabHeader &h, unsigned char *out) {
     const Status status = check_slab_header(h);
     if (status != Status::ok) return Status::format;
@@ -184,10 +149,9 @@ Status write_slab_header(const SlabHeader &h, unsigned char *out) {
     Writer w(bytes);
     fields(w, h);
     // Version and header size sit right after the magic, where any version can find them.
-    for (int i = 0; i < 4; ++i) bytes[8 + i] = static_cast<unsigned char>(h.version >> (8 * i));
-    for (int i = 0; i < 4; ++i) bytes[12 + i] = static_cast<unsigned char>(slab_header_bytes >> (8 * i));
-    const std::uint64_t sum = checksum64(bytes, checksum_offset);
-    for (int i = 0; i < 8; ++i) bytes[checksum_offset + std::size_t(i)] = static_cast<unsigned char>(sum >> (8 * i));
+    le::put_u32(bytes + 8, h.version);
+    le::put_u32(bytes + 12, std::uint32_t(slab_header_bytes));
+    seal_slab_header(bytes);
     std::memcpy(out, bytes, slab_header_bytes);
     return Status::ok;
 }
@@ -195,13 +159,9 @@ Status write_slab_header(const SlabHeader &h, unsigned char *out) {
 Status read_slab_header(const unsigned char *in, std::size_t bytes, SlabHeader *out) {
     if (bytes < slab_header_bytes) return Status::truncated;
     if (std::memcmp(in, magic, sizeof magic) != 0) return Status::format;
-    std::uint32_t version = 0, header_size = 0;
-    for (int i = 3; i >= 0; --i) version = (version << 8) | in[8 + i];
-    for (int i = 3; i >= 0; --i) header_size = (header_size << 8) | in[12 + i];
+    const std::uint32_t version = le::get_u32(in + 8), header_size = le::get_u32(in + 12);
     if (version != slab_format_version) return Status::version;
-    std::uint64_t stored = 0;
-    for (int i = 7; i >= 0; --i) stored = (stored << 8) | in[checksum_offset + std::size_t(i)];
-    if (checksum64(in, checksum_offset) != stored) return Status::checksum;
+    if (checksum64(in, checksum_offset) != le::get_u64(in + checksum_offset)) return Status::checksum;
     if (header_size != slab_header_bytes) return Status::format;
     SlabHeader h;
     h.version = version;

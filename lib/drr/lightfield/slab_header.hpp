@@ -50,6 +50,10 @@ Status check_slab_header(const SlabHeader &h);
 // Writes the header (checked first: Status::format) to out[0 .. slab_header_bytes).
 Status write_slab_header(const SlabHeader &h, unsigned char *out);
 
+// Writes the checksum of header[0 .. slab_header_bytes - 8) into its last 8 bytes: after a
+// change to the header's bytes (its accuracy record, slab_accuracy.hpp).
+void seal_slab_header(unsigned char *header);
+
 // Reads a header from `bytes` bytes: truncated, format (magic), version, checksum, format (fields).
 Status read_slab_header(const unsigned char *in, std::size_t bytes, SlabHeader *out);
 
