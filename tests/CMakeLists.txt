@@ -59,6 +59,12 @@ if(NOT DRR_SANITIZE)
   drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
 endif()
 
+# The phantoms of firmware_api/phantom (built with drr-timing or the host tools): the validation
+# set's geometry through drr.h, its metal and its noise.
+if(TARGET drr_phantom)
+  drr_add_test(test_phantom SOURCES test_phantom.cpp LIBS drr::drr drr_phantom)
+endif()
+
 # A controller's view of drr.h, compiled as C99 (CMAKE_C_STANDARD 99, no extensions).
 add_executable(test_c_client test_c_client.c)
 target_link_libraries(test_c_client PRIVATE drr::drr m)
