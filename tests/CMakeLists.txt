@@ -73,7 +73,7 @@ set_tests_properties(c_client PROPERTIES SKIP_RETURN_CODE 77)  # a build without
 # Host-side tests: file formats, tools.
 if(DRR_BUILD_HOST_TOOLS)
   drr_add_test(test_io SOURCES test_io.cpp test_dicom.cpp LIBS drr_io)
-  drr_add_test(test_cli SOURCES test_beam_cli.cpp test_cli.cpp test_orientation.cpp LIBS drr_io)
+  drr_add_test(test_cli SOURCES test_beam_cli.cpp test_cli.cpp test_orientation.cpp test_validation_cli.cpp LIBS drr_io)
   drr_add_test(test_peer SOURCES test_plastimatch.cpp LIBS drr_peer)
   target_compile_definitions(test_cli PRIVATE
     DRR_PHANTOM_EXE="$<TARGET_FILE:drr-phantom>"
