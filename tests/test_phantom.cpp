@@ -88,12 +88,13 @@ private:
 
 TEST_CASE("Blocks phantom: axis-aligned rays integrate mu_water * (1 + HU/1000) over each block's thickness" *
           needs(DRR_FEATURE_SIDDON)) {
-    // Faces lie on multiples of 8 mm, so at 8 mm (and at the default 2 mm) they are voxel boundaries
-    // and the integrals are the design's, whatever the grid. The rays run at odd mm, off every
-    // voxel boundary of both grids.
+    // Faces lie on multiples of 8 mm, so at 8 mm and on the default 2 mm grid (even dims: voxel
+    // boundaries at even mm) they are voxel boundaries and the integrals are the design's, whatever
+    // the grid. The rays run at odd mm, off every voxel boundary of both grids. The 2 mm volume
+    // just holds the body (320 x 416 x 224 mm), a quarter of the default 256^3.
     for (const double s : {8.0, 2.0}) {
         CAPTURE(s);
-        const std::array<int, 3> dims = s == 8.0 ? std::array<int, 3>{64, 64, 64} : std::array<int, 3>{256, 256, 256};
+        const std::array<int, 3> dims = s == 8.0 ? std::array<int, 3>{64, 64, 64} : std::array<int, 3>{160, 208, 112};
         const ct::Volume v = phantom::make_blocks_phantom(dims, {s, s, s});
         REQUIRE(v.kind == ct::VoxelKind::i16);
         AxisRays rays(v);
@@ -235,7 +236,7 @@ TEST_CASE("Detail phantom: the water cylinder's cross-section is pi * 100^2 mm^2
     CHECK(std::all_of(beyond.i16.begin(), beyond.i16.end(), [](std::int16_t hu) { return hu == -1000; }));
 }
 
-TEST_CASE("Metal phantom: the torso's voxels but near the inserts; titanium +7500, steel clipped at +32767") {
+TEST_CASE("Metal phantom: the torso's voxels but near the inserts, titanium +7500 and steel clipped at +32767") {
     // 2 mm voxels on the default grid's centres (odd mm), enough of the chest to hold every insert.
     const std::array<int, 3> dims{72, 80, 88};
     const std::array<double, 3> s{2, 2, 2};
@@ -283,7 +284,7 @@ TEST_CASE("Metal phantom: the torso's voxels but near the inserts; titanium +750
     CHECK(metal.i16[index_of(metal, i, j, k)] == 7500);
 }
 
-TEST_CASE("CT noise: seeded (same seed, same bits; another seed, other noise), zero sigma changes nothing") {
+TEST_CASE("CT noise: the same seed gives the same bits, another seed other noise, zero sigma changes nothing") {
     const ct::Volume clean = phantom::make_blocks_phantom({32, 40, 24}, {8, 8, 8});
     ct::Volume a = clean, b = clean, c = clean, zero = clean;
     phantom::add_ct_noise(a, 20.0, 7);

@@ -15,9 +15,10 @@ void paint_tube(ct::Volume &vol, const Tube &t, double hu) {
     const double lo[3] = {t.lo.x, t.lo.y, t.lo.z}, hi[3] = {t.hi.x, t.hi.y, t.hi.z};
     int first[3], last[3];
     for (int a = 0; a < 3; ++a) {
-        // Voxels whose extent (centre +- half a spacing) meets the bounding box.
-        first[a] = int(std::max(0.0, std::ceil((lo[a] - o[a]) / s[a] - 0.5)));
-        last[a] = int(std::min(double(vol.dims[a] - 1), std::floor((hi[a] - o[a]) / s[a] + 0.5)));
+        // Voxels whose extent (centre +- half a spacing) meets the bounding box; clamped as doubles,
+        // so that a box far outside the volume converts to an empty int range, never overflows.
+        first[a] = int(std::clamp(std::ceil((lo[a] - o[a]) / s[a] - 0.5), 0.0, double(vol.dims[a])));
+        last[a] = int(std::clamp(std::floor((hi[a] - o[a]) / s[a] + 0.5), -1.0, double(vol.dims[a] - 1)));
     }
     constexpr int n = insert_subsamples;
     constexpr double total = double(n * n * n);
