@@ -59,6 +59,12 @@ if(NOT DRR_SANITIZE)
   drr_add_test(test_alloc SOURCES test_alloc.cpp LIBS drr::drr)
 endif()
 
+# The phantoms of firmware_api/phantom (built with drr-timing or the host tools): the validation
+# set's geometry through drr.h, its metal and its noise.
+if(TARGET drr_phantom)
+  drr_add_test(test_phantom SOURCES test_phantom.cpp LIBS drr::drr drr_phantom)
+endif()
+
 # A controller's view of drr.h, compiled as C99 (CMAKE_C_STANDARD 99, no extensions).
 add_executable(test_c_client test_c_client.c)
 target_link_libraries(test_c_client PRIVATE drr::drr m)
@@ -67,7 +73,7 @@ set_tests_properties(c_client PROPERTIES SKIP_RETURN_CODE 77)  # a build without
 # Host-side tests: file formats, tools.
 if(DRR_BUILD_HOST_TOOLS)
   drr_add_test(test_io SOURCES test_io.cpp test_dicom.cpp LIBS drr_io)
-  drr_add_test(test_cli SOURCES test_beam_cli.cpp test_cli.cpp test_orientation.cpp LIBS drr_io drr::drr)
+  drr_add_test(test_cli SOURCES test_beam_cli.cpp test_cli.cpp test_orientation.cpp test_validation_cli.cpp LIBS drr_io drr::drr)
   drr_add_test(test_peer SOURCES test_plastimatch.cpp LIBS drr_peer)
   target_compile_definitions(test_cli PRIVATE
     DRR_PHANTOM_EXE="$<TARGET_FILE:drr-phantom>"
