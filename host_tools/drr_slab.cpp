@@ -10,12 +10,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/parse.hpp"
 #include "common/progress.hpp"
 #include "common/scene.hpp"
 #include "common/session.hpp"
 #include "common/slab_accuracy.hpp"
 #include "common/slab_build.hpp"
 #include "common/slab_file.hpp"
+#include "common/slab_planner.hpp"
 #include "common/tool_main.hpp"
 
 namespace {
@@ -96,13 +98,72 @@ void print_accuracy(int view, const drr_slab_accuracy &a) {
     }
 }
 
+// Without --max-bytes, a target is met within this many bytes per view (the controller's usual
+// budget; docs/benchmarks.md).
+constexpr std::uint64_t default_target_bytes = std::uint64_t(512) << 20;
+
+std::string target_text(const SlabTarget &t) {
+    std::string text;
+    if (t.psnr_db > 0.0) text += format("median PSNR >= %.1f dB", t.psnr_db);
+    if (t.worst_psnr_db > 0.0) text += (text.empty() ? "" : " and ") + format("worst PSNR >= %.1f dB", t.worst_psnr_db);
+    if (t.max_error > 0.0) text += (text.empty() ? "" : " and ") + format("largest error <= %.3g", t.max_error);
+    return text;
+}
+
+std::string trial_text(const SamplingTrial &t) {
+    std::string text = format("focal %g / image %g mm, %.1f MiB", t.focal_mm, t.image_mm, mib(t.file_bytes));
+    if (!t.measured) return text;
+    return text + format(": median %.1f dB, worst %.1f dB, largest error %.3g", t.predicted.psnr_median_db,
+                         t.predicted.psnr_worst_db, t.predicted.max_abs_error);
+}
+
+// Chooses view `view`'s spacings for the scene's target; 0 and the plan in *info, or 2 when the
+// bytes cannot meet it.
+int plan_to_target(SlabBuilder &builder, int view, const Options &o, drr_slab_info *info, drr_slab_accuracy *predicted) {
+    if (o.check_poses < 1) throw std::invalid_argument("a slab target needs --check-poses of 1 or more");
+    const SlabSpec &slab = builder.scene.slab;
+    const SlabTarget target{slab.target_psnr_db, slab.target_worst_psnr_db, slab.target_max_error};
+    const std::uint64_t limit = o.max_bytes.empty() ? default_target_bytes : parse_bytes(o.max_bytes);
+    std::printf("view %d: choosing the spacings for %s within %.1f MiB%s, by a pilot at %d poses on the scene's CT\n",
+                view, target_text(target).c_str(), mib(limit), o.max_bytes.empty() ? " (no --max-bytes)" : "",
+                o.check_poses);
+    std::fflush(stdout);
+    SlabPilot pilot(builder, view, accuracy_poses(builder.scene.search, o.check_poses, o.seed), o.seed);
+    const SamplingPlan plan = plan_sampling(builder, view, target, limit, pilot);
+    for (const SamplingTrial &t : plan.trials)
+        if (t.measured) std::printf("  %s%s\n", trial_text(t).c_str(), t.meets ? ": meets" : "");
+    if (!plan.found) {
+        std::fprintf(stderr,
+                     "drr-slab: view %d cannot reach %s within %.1f MiB on this CT; best reachable: %s (a larger "
+                     "--max-bytes, a smaller search space or a lower target)\n",
+                     view, target_text(target).c_str(), mib(limit),
+                     (std::string(plan.chosen.measured ? "" : "nothing fits; the smallest slab tried, ") + trial_text(plan.chosen))
+                         .c_str());
+        return 2;
+    }
+    std::printf("view %d: chosen %s (predicted)\n", view, trial_text(plan.chosen).c_str());
+    *info = builder.plan(view, plan.chosen.focal_mm, plan.chosen.image_mm);
+    *predicted = plan.chosen.predicted;
+    return 0;
+}
+
 int build(const Options &o, const Scene &scene) {
     const int threads = o.threads > 0 ? o.threads : scene.threads;
     SlabBuilder builder(scene, threads);
-    std::vector<drr_slab_info> plans;
-    for (std::size_t k = 0; k < scene.views.size(); ++k) plans.push_back(builder.plan(int(k)));
     std::printf("%s, %zu view%s, %d thread%s\n", builder.ct.description.c_str(), scene.views.size(),
                 scene.views.size() == 1 ? "" : "s", threads, threads == 1 ? "" : "s");
+    std::vector<drr_slab_info> plans;
+    std::vector<drr_slab_accuracy> predicted(scene.views.size());
+    for (std::size_t k = 0; k < scene.views.size(); ++k) {
+        if (!scene.slab.has_target()) {
+            plans.push_back(builder.plan(int(k)));
+            continue;
+        }
+        drr_slab_info info;
+        const int status = plan_to_target(builder, int(k), o, &info, &predicted[k]);
+        if (status != 0) return status;
+        plans.push_back(info);
+    }
     print_plan(builder, plans);
     std::fflush(stdout);  // the plan before the progress bar on stderr
     if (!o.max_bytes.empty()) {
@@ -136,7 +197,16 @@ int build(const Options &o, const Scene &scene) {
             accuracy.struct_size = sizeof accuracy;
             if (o.check_poses > 0) {
                 accuracy = measure(builder, int(k), blob, o);
+                accuracy.target_psnr_db = scene.slab.target_psnr_db;
+                accuracy.target_worst_psnr_db = scene.slab.target_worst_psnr_db;
+                accuracy.target_max_error = scene.slab.target_max_error;
                 print_accuracy(int(k), accuracy);
+                if (scene.slab.has_target())
+                    std::printf("view %zu: predicted median %.1f dB, worst %.1f dB, largest error %.3g; measured %.1f, "
+                                "%.1f, %.3g\n",
+                                k, predicted[k].psnr_median_db, predicted[k].psnr_worst_db,
+                                predicted[k].max_abs_error, accuracy.psnr_median_db, accuracy.psnr_worst_db,
+                                accuracy.max_abs_error);
             }
             write_slab_file(path, info, payload.data(), &accuracy);
             std::printf("wrote %s\n", path.c_str());
@@ -218,6 +288,7 @@ int measure_file(const Options &o, const Scene &scene) {
         drr_slab_accuracy accuracy = measure(builder, k, blob, o);
         const drr_slab_accuracy before = read_slab_accuracy_file(o.measure);
         accuracy.target_psnr_db = before.target_psnr_db;
+        accuracy.target_worst_psnr_db = before.target_worst_psnr_db;
         accuracy.target_max_error = before.target_max_error;
         print_accuracy(k, accuracy);
         write_slab_accuracy_file(o.measure, accuracy);

@@ -575,6 +575,71 @@ TEST_CASE("drr-slab measures the slab it built against Siddon on the scene's CT 
     CHECK_MESSAGE(mentions(corrupt, "DRR_ERR_CHECKSUM"), corrupt.output);
 }
 
+// The planner's choice is checked against builds of the test's own: the spacing one step coarser
+// on the image plane misses the target, as the planner said.
+TEST_CASE("drr-slab with a slab target chooses spacings that meet it on the scene's CT, or exits 2 naming the best") {
+    LightFieldScene lf;
+    const std::string scene = lf.write_scene("target.json", R"(, "target_psnr_db": 40)");
+    const Result built = run(slab_tool + " --scene " + scene + " --check-poses 13 --out " + lf.dir / "target.slab");
+    REQUIRE_MESSAGE(built.exit_code == 0, built.output);
+    const std::vector<std::string> chosen =
+        captures(built.output, R"(view 0: chosen focal ([0-9.]+) / image ([0-9.]+) mm, [0-9.]+ MiB: median ([0-9.]+) dB)");
+    const drr_slab_info info = [&] {
+        const std::string bytes = file_bytes(lf.dir / "target.slab");
+        drr_slab_info out;
+        REQUIRE(drr_slab_read_header(bytes.data(), bytes.size(), &out) == DRR_OK);
+        return out;
+    }();
+    CHECK(info.focal_mm == std::stod(chosen[0]));
+    CHECK(info.image_mm == std::stod(chosen[1]));
+    CHECK(info.image_mm != 6.0);  // not the scene's own spacing: the target replaced it
+    const drr_slab_accuracy a = accuracy_of(lf.dir / "target.slab");
+    CHECK(a.target_psnr_db == 40.0);
+    CHECK(a.psnr_median_db >= 40.0);
+    // The prediction is a measurement of the same poses: the build measures what the pilot said.
+    CHECK(std::stod(chosen[2]) == doctest::Approx(a.psnr_median_db).epsilon(0.002));
+    CHECK(mentions(run(slab_tool + " --info " + lf.dir / "target.slab"), "target           median PSNR >= 40.0 dB"));
+
+    // One image spacing coarser (the planner's list), at the same focal spacing, misses it.
+    const double spacings[] = {2, 1.5, 1.2, 1, 0.85, 0.75, 0.6, 0.5, 0.4, 0.3};
+    const double *at = std::find(std::begin(spacings), std::end(spacings), info.image_mm);
+    REQUIRE(at != std::end(spacings));
+    if (at != std::begin(spacings)) {
+        std::string text = file_bytes(lf.scene);
+        const std::string from = R"("focal_mm": 20, "image_mm": 6)";
+        const std::size_t where = text.find(from);
+        REQUIRE(where != std::string::npos);
+        std::ostringstream spacing;
+        spacing << R"("focal_mm": )" << info.focal_mm << R"(, "image_mm": )" << *(at - 1);
+        write_file(lf.dir / "coarser.json", text.replace(where, from.size(), spacing.str()));
+        const Result coarser = run(slab_tool + " --scene " + lf.dir / "coarser.json" + " --check-poses 13 --out " +
+                                   lf.dir / "coarser.slab");
+        REQUIRE_MESSAGE(coarser.exit_code == 0, coarser.output);
+        CHECK(accuracy_of(lf.dir / "coarser.slab").psnr_median_db < 40.0);
+    }
+
+    // Beyond what the bytes allow: exit 2, the best reachable named, nothing written.
+    const std::string high = lf.write_scene("high.json", R"(, "target_psnr_db": 70)");
+    const Result refused =
+        run(slab_tool + " --scene " + high + " --check-poses 13 --max-bytes 10MiB --out " + lf.dir / "high.slab");
+    CHECK(refused.exit_code == 2);
+    CHECK_MESSAGE(mentions(refused, "view 0 cannot reach median PSNR >= 70.0 dB within 10.0 MiB"), refused.output);
+    CHECK_MESSAGE(mentions(refused, "best reachable: focal"), refused.output);
+    CHECK_FALSE(fs::exists(lf.dir / "high.slab"));
+    const Result tiny =
+        run(slab_tool + " --scene " + high + " --check-poses 13 --max-bytes 100KiB --out " + lf.dir / "high.slab");
+    CHECK(tiny.exit_code == 2);
+    CHECK_MESSAGE(mentions(tiny, "nothing fits; the smallest slab tried, focal 20 / image 2 mm"), tiny.output);
+    // A target needs poses to measure at, and a sensible value.
+    const Result no_poses = run(slab_tool + " --scene " + scene + " --check-poses 0 --plan");
+    CHECK(no_poses.exit_code != 0);
+    CHECK_MESSAGE(mentions(no_poses, "--check-poses"), no_poses.output);
+    const Result negative = run(slab_tool + " --scene " + lf.write_scene("bad.json", R"(, "target_psnr_db": -3)") +
+                                " --plan");
+    CHECK(negative.exit_code != 0);
+    CHECK_MESSAGE(mentions(negative, "slab.target_psnr_db"), negative.output);
+}
+
 TEST_CASE("drr-render --method lightfield: close to Siddon in the search space, refusals named, loaded == borrowed") {
     LightFieldScene lf;
     const std::string slab_file = lf.build("view0.slab");

@@ -17,7 +17,7 @@ using namespace drr::test::lightfield;
 
 namespace {
 
-constexpr std::size_t record_offset = 640;  // drr.h: bytes 640-783
+constexpr std::size_t record_offset = 640;  // drr.h: bytes 640-791
 
 drr_slab_accuracy blank() {
     drr_slab_accuracy a{};
@@ -44,6 +44,7 @@ drr_slab_accuracy measured() {
     a.area_skin_edge = 0.05;
     a.area_elsewhere = 0.85;
     a.target_psnr_db = 45.0;
+    a.target_worst_psnr_db = 43.0;
     a.target_max_error = 0.0;
     return a;
 }
@@ -57,6 +58,7 @@ bool same_record(const drr_slab_accuracy &a, const drr_slab_accuracy &b) {
            same_bits(a.top_skin_edge, b.top_skin_edge) && same_bits(a.top_elsewhere, b.top_elsewhere) &&
            same_bits(a.area_bone_edge, b.area_bone_edge) && same_bits(a.area_skin_edge, b.area_skin_edge) &&
            same_bits(a.area_elsewhere, b.area_elsewhere) && same_bits(a.target_psnr_db, b.target_psnr_db) &&
+           same_bits(a.target_worst_psnr_db, b.target_worst_psnr_db) &&
            same_bits(a.target_max_error, b.target_max_error);
 }
 
@@ -91,7 +93,7 @@ TEST_CASE("Accuracy record: read back as written, absent when never written, and
     REQUIRE(drr_slab_write_accuracy(&written, slab.blob.data(), DRR_SLAB_HEADER_BYTES) == DRR_OK);
     // Only the record's bytes and the checksum changed.
     for (std::size_t i = 0; i < DRR_SLAB_HEADER_BYTES; ++i) {
-        const bool record = i >= record_offset && i < record_offset + 144;
+        const bool record = i >= record_offset && i < record_offset + 152;
         const bool checksum = i >= DRR_SLAB_HEADER_BYTES - 8;
         if (!record && !checksum) REQUIRE(slab.blob.data()[i] == plain[i]);
     }
@@ -166,6 +168,7 @@ TEST_CASE("Accuracy record: each bad record or call has its own status, and leav
         bad("no pixels", [](drr_slab_accuracy &r) { r.area_bone_edge = r.area_skin_edge = r.area_elsewhere = 0.0; });
         bad("negative target", [](drr_slab_accuracy &r) { r.target_psnr_db = -45.0; });
         bad("NaN target", [](drr_slab_accuracy &r) { r.target_max_error = std::nan(""); });
+        bad("infinite target", [](drr_slab_accuracy &r) { r.target_worst_psnr_db = INFINITY; });
 
         std::vector<unsigned char> bytes = kept;
         CHECK(drr_slab_write_accuracy(nullptr, bytes.data(), bytes.size()) == DRR_ERR_ARGUMENT);

@@ -236,6 +236,7 @@ void copy_accuracy(const From &a, To *out) {
     out->area_skin_edge = a.area_skin_edge;
     out->area_elsewhere = a.area_elsewhere;
     out->target_psnr_db = a.target_psnr_db;
+    out->target_worst_psnr_db = a.target_worst_psnr_db;
     out->target_max_error = a.target_max_error;
 }
 

@@ -248,7 +248,9 @@ drr_search_space read_search(const json &j, const std::string &where) {
 }
 
 SlabSpec read_slab(const json &j, const std::string &where) {
-    only_keys(j, {"focal_mm", "image_mm", "value_type", "file", "loaded"}, where);
+    only_keys(j, {"focal_mm", "image_mm", "value_type", "file", "loaded", "target_psnr_db", "target_worst_psnr_db",
+                   "target_max_error"},
+              where);
     SlabSpec slab;
     if (j.contains("focal_mm")) slab.focal_mm = number(j["focal_mm"], where + ".focal_mm");
     if (j.contains("image_mm")) slab.image_mm = number(j["image_mm"], where + ".image_mm");
@@ -268,6 +270,22 @@ SlabSpec read_slab(const json &j, const std::string &where) {
     if (j.contains("loaded")) {
         if (!j["loaded"].is_boolean()) fail(where + ".loaded", "must be true or false");
         slab.loaded = j["loaded"].get<bool>();
+    }
+    // A target replaces the spacings: drr-slab plans them from measurements (slab_planner.hpp).
+    if (j.contains("target_psnr_db")) {
+        slab.target_psnr_db = number(j["target_psnr_db"], where + ".target_psnr_db");
+        if (!(slab.target_psnr_db > 0.0 && slab.target_psnr_db <= 120.0))
+            fail(where + ".target_psnr_db", "must be above 0 and at most 120 dB");
+    }
+    if (j.contains("target_worst_psnr_db")) {
+        slab.target_worst_psnr_db = number(j["target_worst_psnr_db"], where + ".target_worst_psnr_db");
+        if (!(slab.target_worst_psnr_db > 0.0 && slab.target_worst_psnr_db <= 120.0))
+            fail(where + ".target_worst_psnr_db", "must be above 0 and at most 120 dB");
+    }
+    if (j.contains("target_max_error")) {
+        slab.target_max_error = number(j["target_max_error"], where + ".target_max_error");
+        if (!(slab.target_max_error > 0.0 && std::isfinite(slab.target_max_error)))
+            fail(where + ".target_max_error", "must be a line integral above 0");
     }
     return slab;
 }
@@ -438,6 +456,9 @@ std::string scene_json(const Scene &scene) {
              {"value_type", slab_value_type_name(scene.slab.value_type)},
              {"file", scene.slab.file},
              {"loaded", scene.slab.loaded}}}};
+    if (scene.slab.target_psnr_db > 0.0) j["slab"]["target_psnr_db"] = scene.slab.target_psnr_db;
+    if (scene.slab.target_worst_psnr_db > 0.0) j["slab"]["target_worst_psnr_db"] = scene.slab.target_worst_psnr_db;
+    if (scene.slab.target_max_error > 0.0) j["slab"]["target_max_error"] = scene.slab.target_max_error;
     if (!scene.patient_setup.empty()) j["ct"]["patient_setup"] = scene.patient_setup;
     if (!scene.calibration_file.empty()) j["ct"]["calibration"] = scene.calibration_file;
     if (!scene.calibration.empty()) {

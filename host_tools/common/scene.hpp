@@ -21,6 +21,14 @@ struct SlabSpec {
     int32_t value_type = DRR_SLAB_U16;
     std::string file = "slab-view{view}.slab";  // where drr-slab writes view k's slab ({view} -> k)
     bool loaded = false;                        // the controller copies slabs into the context (else borrows them)
+    // What the light field must reach on the scene's CT (0: no target, the spacings above are
+    // used as they are): the median PSNR against Siddon over the measured poses, the worst
+    // pose's PSNR, the largest absolute error (line-integral units), any of them. With one,
+    // drr-slab chooses the spacings.
+    double target_psnr_db = 0.0;
+    double target_worst_psnr_db = 0.0;
+    double target_max_error = 0.0;
+    bool has_target() const { return target_psnr_db > 0.0 || target_worst_psnr_db > 0.0 || target_max_error > 0.0; }
 };
 
 struct Scene {

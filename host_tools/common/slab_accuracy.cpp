@@ -108,24 +108,32 @@ void add_error_places(const std::vector<float> &image, const std::vector<float> 
 drr_slab_accuracy measure_slab_accuracy(Session &session, int view, const std::vector<drr_pose> &poses, unsigned seed,
                                         int32_t reference) {
     if (poses.empty()) throw std::invalid_argument("measure_slab_accuracy: no poses");
+    std::vector<std::vector<float>> light(poses.size()), exact(poses.size());
+    for (std::size_t p = 0; p < poses.size(); ++p) {
+        session.render(view, DRR_METHOD_LIGHTFIELD, poses[p], light[p]);
+        session.render(view, reference, poses[p], exact[p]);
+    }
+    return accuracy_of_images(light, exact, session.view(view).cols, session.view(view).rows, seed, reference);
+}
+
+drr_slab_accuracy accuracy_of_images(const std::vector<std::vector<float>> &light,
+                                     const std::vector<std::vector<float>> &exact, int cols, int rows, unsigned seed,
+                                     int32_t reference) {
+    if (light.empty() || light.size() != exact.size()) throw std::invalid_argument("accuracy: images do not pair up");
     drr_slab_accuracy a{};
     a.struct_size = sizeof a;
-    a.poses = int32_t(poses.size());
+    a.poses = int32_t(light.size());
     a.seed = seed;
     a.reference_method = reference;
     std::vector<double> psnr, rmse;
     ErrorPlaces places;
-    std::vector<float> light, exact;
-    const int cols = session.view(view).cols, rows = session.view(view).rows;
-    for (std::size_t p = 0; p < poses.size(); ++p) {
-        session.render(view, DRR_METHOD_LIGHTFIELD, poses[p], light);
-        session.render(view, reference, poses[p], exact);
-        const ImageError e = image_error(light, exact);
+    for (std::size_t p = 0; p < light.size(); ++p) {
+        const ImageError e = image_error(light[p], exact[p]);
         psnr.push_back(e.psnr_db);
         rmse.push_back(e.rmse);
         a.max_abs_error = std::max(a.max_abs_error, e.max_abs);
         if (p == 0) a.edge_threshold = steep_share * e.range;
-        add_error_places(light, exact, cols, rows, a.edge_threshold, &places);
+        add_error_places(light[p], exact[p], cols, rows, a.edge_threshold, &places);
     }
     a.psnr_median_db = median(psnr);
     a.psnr_worst_db = *std::min_element(psnr.begin(), psnr.end());
@@ -157,9 +165,16 @@ std::string describe_accuracy(const drr_slab_accuracy &a) {
                   a.edge_threshold, 100.0 * a.top_skin_edge, 100.0 * a.top_elsewhere, 100.0 * a.area_bone_edge,
                   100.0 * a.area_skin_edge, 100.0 * a.area_elsewhere);
     std::string out = text;
-    if (a.target_psnr_db > 0.0 || a.target_max_error > 0.0) {
-        std::snprintf(text, sizeof text, "target           PSNR median %.1f dB, largest error %.3g (0: none)\n",
-                      a.target_psnr_db, a.target_max_error);
+    if (a.target_psnr_db > 0.0) {
+        std::snprintf(text, sizeof text, "target           median PSNR >= %.1f dB\n", a.target_psnr_db);
+        out += text;
+    }
+    if (a.target_worst_psnr_db > 0.0) {
+        std::snprintf(text, sizeof text, "target           worst PSNR >= %.1f dB\n", a.target_worst_psnr_db);
+        out += text;
+    }
+    if (a.target_max_error > 0.0) {
+        std::snprintf(text, sizeof text, "target           largest error <= %.3g\n", a.target_max_error);
         out += text;
     }
     return out;

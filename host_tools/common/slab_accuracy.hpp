@@ -23,6 +23,11 @@ std::vector<drr_pose> accuracy_poses(const drr_search_space &search, int count, 
 drr_slab_accuracy measure_slab_accuracy(Session &session, int view, const std::vector<drr_pose> &poses, unsigned seed,
                                         int32_t reference = DRR_METHOD_SIDDON);
 
+// The same from images already rendered: light[p] and exact[p] of pose p, cols x rows each.
+drr_slab_accuracy accuracy_of_images(const std::vector<std::vector<float>> &light,
+                                     const std::vector<std::vector<float>> &exact, int cols, int rows, unsigned seed,
+                                     int32_t reference = DRR_METHOD_SIDDON);
+
 // Where the errors of one image against its reference lie (drr.h explains the classes): counts
 // of the pixels in each class, of all and of the 1% largest absolute errors.
 struct ErrorPlaces {

@@ -25,10 +25,11 @@ SlabBuilder::SlabBuilder(const Scene &s, int threads)
     for (std::size_t k = 0; k < scene.views.size(); ++k) session.set_view(int(k), scene.views[k]);
 }
 
-drr_slab_info SlabBuilder::plan(int view) const {
+drr_slab_info SlabBuilder::plan(int view) const { return plan(view, scene.slab.focal_mm, scene.slab.image_mm); }
+
+drr_slab_info SlabBuilder::plan(int view, double focal_mm, double image_mm) const {
     drr_slab_info info;
-    check(drr_slab_plan(session.context(), view, &scene.search, scene.slab.focal_mm, scene.slab.image_mm,
-                        scene.slab.value_type, &info),
+    check(drr_slab_plan(session.context(), view, &scene.search, focal_mm, image_mm, scene.slab.value_type, &info),
           "drr_slab_plan (view " + std::to_string(view) + ")");
     return info;
 }

@@ -21,8 +21,10 @@ struct SlabBuilder {
     Session session;
 
     SlabBuilder(const Scene &scene, int threads);
-    // The plan of view `view`'s slab in the scene's value type (checksum 0, scale 1).
+    // The plan of view `view`'s slab in the scene's value type (checksum 0, scale 1), at the
+    // scene's spacings or at the ones given.
     drr_slab_info plan(int view) const;
+    drr_slab_info plan(int view, double focal_mm, double image_mm) const;
 };
 
 // Slices [first, end) of the slab (numbered iu * v.count + iv), float32, slab order.

@@ -519,7 +519,7 @@ DRR_NODISCARD drr_status drr_slab_read_header(const void *slab, size_t bytes, dr
  * renders poses of the slab's search space (its centre, the centres of its faces, some of its
  * corners and random poses, from `seed`) with the light field from the slab as encoded and with
  * the reference method on the same CT, and compares the two images pose by pose. It lives in the
- * header (bytes 640-783, tagged "DRR-ACCU" and versioned on their own, covered by the header
+ * header (bytes 640-791, tagged "DRR-ACCU" and versioned on their own, covered by the header
  * checksum): a slab without one reads as not measured, a library older than 0.7 attaches a slab
  * with one as it is, and DRR_SLAB_FORMAT_VERSION stays 1.
  *
@@ -550,8 +550,9 @@ typedef struct drr_slab_accuracy {
     double top_bone_edge, top_skin_edge, top_elsewhere;    /* shares in [0, 1], summing to 1 (all 0
                                                               when max_abs_error is 0) */
     double area_bone_edge, area_skin_edge, area_elsewhere; /* shares in [0, 1], summing to 1 */
-    double target_psnr_db;    /* the median PSNR the sampling was chosen for; 0 = none (>= 0) */
-    double target_max_error;  /* the largest error it was chosen for; 0 = none (>= 0) */
+    double target_psnr_db;       /* the median PSNR the sampling was chosen for; 0 = none (>= 0) */
+    double target_worst_psnr_db; /* the worst pose's PSNR it was chosen for; 0 = none (>= 0) */
+    double target_max_error;     /* the largest error it was chosen for; 0 = none (>= 0) */
 } drr_slab_accuracy;
 
 /*

@@ -14,16 +14,16 @@ namespace {
 
 constexpr unsigned char tag[8] = {'D', 'R', 'R', '-', 'A', 'C', 'C', 'U'};
 constexpr std::size_t fields_offset = slab_accuracy_offset + 16;  // after tag, version, record size
-constexpr std::size_t record_bytes = 16 + 16 + 14 * 8;
+constexpr std::size_t record_bytes = 16 + 16 + 15 * 8;
 static_assert(slab_accuracy_offset + record_bytes <= slab_header_bytes - 8, "the record must fit before the checksum");
 
 // The record's doubles, in file order.
 template <typename Record>
 auto doubles(Record &a) {
-    return std::array<decltype(&a.psnr_median_db), 14>{
-        &a.psnr_median_db, &a.psnr_worst_db,  &a.rmse_median,    &a.rmse_worst,     &a.max_abs_error,
-        &a.edge_threshold, &a.top_bone_edge,  &a.top_skin_edge,  &a.top_elsewhere,  &a.area_bone_edge,
-        &a.area_skin_edge, &a.area_elsewhere, &a.target_psnr_db, &a.target_max_error};
+    return std::array<decltype(&a.psnr_median_db), 15>{
+        &a.psnr_median_db, &a.psnr_worst_db,  &a.rmse_median,    &a.rmse_worst,           &a.max_abs_error,
+        &a.edge_threshold, &a.top_bone_edge,  &a.top_skin_edge,  &a.top_elsewhere,        &a.area_bone_edge,
+        &a.area_skin_edge, &a.area_elsewhere, &a.target_psnr_db, &a.target_worst_psnr_db, &a.target_max_error};
 }
 
 template <typename Io>
@@ -73,7 +73,9 @@ Status check_slab_accuracy(const SlabAccuracy &a) {
     if (!finite_non_negative(a.edge_threshold)) return Status::format;
     if (!partition(a.top_bone_edge, a.top_skin_edge, a.top_elsewhere, a.max_abs_error == 0.0)) return Status::format;
     if (!partition(a.area_bone_edge, a.area_skin_edge, a.area_elsewhere, false)) return Status::format;
-    if (!finite_non_negative(a.target_psnr_db) || !finite_non_negative(a.target_max_error)) return Status::format;
+    if (!finite_non_negative(a.target_psnr_db) || !finite_non_negative(a.target_worst_psnr_db) ||
+        !finite_non_negative(a.target_max_error))
+        return Status::format;
     return Status::ok;
 }
 

@@ -28,7 +28,7 @@ struct SlabAccuracy {
     double edge_threshold = 0.0;
     double top_bone_edge = 0.0, top_skin_edge = 0.0, top_elsewhere = 0.0;
     double area_bone_edge = 0.0, area_skin_edge = 0.0, area_elsewhere = 0.0;
-    double target_psnr_db = 0.0, target_max_error = 0.0;
+    double target_psnr_db = 0.0, target_worst_psnr_db = 0.0, target_max_error = 0.0;
 };
 
 // Status::ok when the record is consistent (drr.h states the rules); Status::format otherwise.
