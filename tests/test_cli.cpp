@@ -803,6 +803,47 @@ TEST_CASE("Scene files: an unknown key, a bad value type or a view without a key
     CHECK_FALSE(fs::exists(lf.dir / "x.tif"));
 }
 
+// With the reference at the trilinear method's own step (the scene's CT: 6 mm voxels), trilinear
+// is its own reference: exact (PSNR +inf), which a comparison of the wrong images would not give.
+TEST_CASE("drr-sweep over several views and scenes: one CSV, a summary row per view, errors against a smooth reference") {
+    LightFieldScene lf;
+    const std::string two = lf.write_scene("two.json", "", ap_view + ", " + gantry_view(90));
+    const Result sweep = run(sweep_tool + " --scene " + two + " --scene " + lf.scene +
+                             " --views 0 --samplings 20/6 --types u16 --poses 2 --repeats 1 --reference-step 6 --csv " +
+                             lf.dir / "all.csv" + " --svg " + lf.dir / "all.svg");
+    REQUIRE_MESSAGE(sweep.exit_code == 0, sweep.output);
+    const std::vector<std::string> csv = lines_of(file_bytes(lf.dir / "all.csv"));
+    REQUIRE(csv.size() == 1 + 2 * 3);  // two scenes, view 0 each: Siddon, trilinear, light field
+    const std::vector<std::string> columns = split_on(csv[0], ',');
+    const auto column = [&](const std::string &name) {
+        const auto at = std::find(columns.begin(), columns.end(), name);
+        REQUIRE_MESSAGE(at != columns.end(), name, " not in ", csv[0]);
+        return std::size_t(at - columns.begin());
+    };
+    for (std::size_t r = 1; r < csv.size(); ++r) {
+        CAPTURE(csv[r]);
+        const std::vector<std::string> cells = split_on(csv[r], ',');
+        REQUIRE(cells.size() == columns.size());
+        CHECK(cells[column("scene")] == (r <= 3 ? "two" : "scene"));
+        CHECK(cells[column("view")] == "0");
+        const std::string smooth = cells[column("ref_psnr_median_db")];
+        if (cells[0] == "trilinear") CHECK(smooth == "inf");
+        else CHECK(std::stod(smooth) > 10.0);  // finite, and a real image's
+    }
+    CHECK(mentions(sweep, "### Summary"));
+    CHECK(std::regex_search(sweep.output, std::regex(R"(\| two \| 0 \| u16 20 / 6 \|)")));
+    CHECK(std::regex_search(sweep.output, std::regex(R"(\| scene \| 0 \| u16 20 / 6 \|)")));
+    CHECK(file_bytes(lf.dir / "all.svg").find("light field, two") != std::string::npos);
+    // All views of the two-view scene; a view it does not have is refused by name.
+    const Result all = run(sweep_tool + " --scene " + two + " --views all --samplings 20/6 --types u16 --poses 1 " +
+                           "--repeats 1 --csv " + lf.dir / "views.csv");
+    REQUIRE_MESSAGE(all.exit_code == 0, all.output);
+    CHECK(lines_of(file_bytes(lf.dir / "views.csv")).size() == 1 + 2 * 3);
+    const Result missing = run(sweep_tool + " --scene " + two + " --views 2 --poses 1 --repeats 1");
+    CHECK(missing.exit_code != 0);
+    CHECK_MESSAGE(mentions(missing, "'2' is not a view of two"), missing.output);
+}
+
 TEST_CASE("drr-sweep writes a CSV, an SVG plot and a Markdown table with one row per method and value type") {
     LightFieldScene lf;
     const Result sweep = run(sweep_tool + " --scene " + lf.scene + " --samplings 20/6 --types f32,u16 --poses 2 " +
