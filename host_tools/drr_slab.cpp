@@ -80,8 +80,9 @@ constexpr double low_psnr_db = 45.0;
 drr_slab_accuracy measure(SlabBuilder &builder, int view, const SlabBlob &blob, const Options &o) {
     check(drr_attach_slab(builder.session.context(), view, blob.data(), blob.size()), "drr_attach_slab");
     const std::vector<drr_pose> poses = accuracy_poses(builder.scene.search, o.check_poses, o.seed);
-    const drr_slab_accuracy accuracy = measure_slab_accuracy(builder.session, view, poses, o.seed);
+    drr_slab_accuracy accuracy = measure_slab_accuracy(builder.session, view, poses, o.seed);
     check(drr_detach_slab(builder.session.context(), view), "drr_detach_slab");
+    accuracy.fit_supersample = builder.scene.slab.fit_supersample >= 2 ? builder.scene.slab.fit_supersample : 0;
     return accuracy;
 }
 

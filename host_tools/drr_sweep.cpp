@@ -43,6 +43,7 @@ struct Options {
     int threads = 0;
     unsigned seed = 1;
     double reference_step_mm = 0.0;  // > 0: also the error against trilinear at this step
+    int fit_supersample = -1;        // >= 0: instead of the scenes' slab.fit_supersample
     std::string csv;
     std::string svg;
     std::string markdown;
@@ -59,6 +60,7 @@ struct Row {
     std::string method;      // "lightfield", "siddon", "trilinear"
     std::string value_type;  // slab value type, or "-"
     Sampling sampling{0, 0};
+    int fit = 0;  // slab.fit_supersample of the light field's slab
     double slab_mib = 0.0;
     double build_s = 0.0;
     double ms = 0.0;  // median ms per DRR over the poses
@@ -159,7 +161,7 @@ void add_errors(const std::vector<std::vector<float>> &images, const std::vector
 
 std::string sampling_text(const Row &r) {
     if (r.method != "lightfield") return "-";
-    return format("%g / %g", r.sampling.focal_mm, r.sampling.image_mm);
+    return format("%g / %g", r.sampling.focal_mm, r.sampling.image_mm) + (r.fit >= 2 ? format(" fit %d", r.fit) : "");
 }
 
 std::string markdown_table(const std::vector<Row> &rows, double siddon_ms, double reference_step_mm) {
@@ -217,13 +219,13 @@ void write_csv(const std::string &path, const std::vector<Row> &rows) {
     std::ofstream out(path);
     if (!out) throw std::runtime_error(path + ": cannot create");
     out << "method,value_type,focal_mm,image_mm,slab_mib,build_s,ms_per_drr,rmse,max_abs,relative_rmse,psnr_median_db,"
-           "psnr_worst_db,scene,view,ref_psnr_median_db,ref_psnr_worst_db\n";
+           "psnr_worst_db,scene,view,ref_psnr_median_db,ref_psnr_worst_db,fit_supersample\n";
     for (const Row &r : rows) {
         char line[1024];
-        std::snprintf(line, sizeof line, "%s,%s,%g,%g,%.3f,%.3f,%.4f,%.6e,%.6e,%.6e,%.3f,%.3f,%s,%d,%.3f,%.3f\n",
+        std::snprintf(line, sizeof line, "%s,%s,%g,%g,%.3f,%.3f,%.4f,%.6e,%.6e,%.6e,%.3f,%.3f,%s,%d,%.3f,%.3f,%d\n",
                       r.method.c_str(), r.value_type.c_str(), r.sampling.focal_mm, r.sampling.image_mm, r.slab_mib,
                       r.build_s, r.ms, r.rmse, r.max_abs, r.relative, r.psnr_median, r.psnr_worst, r.scene.c_str(),
-                      r.view, r.ref_psnr_median, r.ref_psnr_worst);
+                      r.view, r.ref_psnr_median, r.ref_psnr_worst, r.fit);
         out << line;
     }
     if (!out) throw std::runtime_error(path + ": write failed");
@@ -344,7 +346,7 @@ std::vector<Row> sweep_view(const Options &o, const Scene &scene, const std::str
             const auto encode_start = Clock::now();
             const std::vector<unsigned char> payload = encode_payload(samples, &info);
             blobs.push_back(make_slab_blob(info, payload.data()));
-            Row row{name, view, "lightfield", types[k], sampling};
+            Row row{name, view, "lightfield", types[k], sampling, scene.slab.fit_supersample};
             row.build_s = build_s + seconds_since(encode_start);
             row.slab_mib = double(blobs.back().size()) / 1048576.0;
             check(drr_attach_slab(session.context(), int(k), blobs.back().data(), blobs.back().size()),
@@ -438,7 +440,8 @@ int run(const Options &o) {
     std::fputs(text.c_str(), stdout);
     double siddon_ms = 0.0;
     for (const std::string &path : scenes) {
-        const Scene scene = path.empty() ? default_scene() : load_scene(path);
+        Scene scene = path.empty() ? default_scene() : load_scene(path);
+        if (o.fit_supersample >= 0) scene.slab.fit_supersample = o.fit_supersample;
         const std::string name = path.empty() ? "default" : std::filesystem::path(path).stem().string();
         const std::vector<int> views = views_of(o.views, scene, name);
         SlabBuilder builder(scene, o.threads > 0 ? o.threads : scene.threads);
@@ -488,6 +491,10 @@ int main(int argc, char **argv) {
                    "separates interpolation from the voxel staircase; 0: not")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 100.0));
+    app.add_option("--fit-supersample", o.fit_supersample,
+                   "slab samples least-squares fitted to slices R times finer (2..4), or point samples (0); default: "
+                   "each scene's slab.fit_supersample")
+        ->check(CLI::Range(0, 4));
     app.add_option("--samplings", o.samplings, "FOCAL_MM/IMAGE_MM,...: slab samplings to build")->capture_default_str();
     app.add_option("--types", o.types, "value types: f32,f16,u16")->capture_default_str();
     app.add_option("--poses", o.poses, "random poses in the search space")

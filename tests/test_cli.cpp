@@ -640,6 +640,32 @@ TEST_CASE("drr-slab with a slab target chooses spacings that meet it on the scen
     CHECK_MESSAGE(mentions(negative, "slab.target_psnr_db"), negative.output);
 }
 
+// Least-squares fitted samples (slab.fit_supersample): the same bytes a slab, closer to Siddon at
+// the poses drr-slab measures, the same file for any thread count, and the record says so.
+TEST_CASE("drr-slab with slab.fit_supersample: a fitted slab of the same size, closer to Siddon, recorded") {
+    LightFieldScene lf;
+    const std::string point = lf.build("point.slab", "--check-poses 13");
+    const std::string fitted_scene = lf.write_scene("fitted.json", R"(, "fit_supersample": 2)");
+    const auto build = [&](const std::string &name, const std::string &threads) {
+        const Result built = run(slab_tool + " --scene " + fitted_scene + " --check-poses 13 --threads " + threads +
+                                 " --out " + lf.dir / name);
+        REQUIRE_MESSAGE(built.exit_code == 0, built.output);
+        return lf.dir / name;
+    };
+    const std::string fitted = build("fitted.slab", "1");
+    CHECK(fs::file_size(fitted) == fs::file_size(point));
+    CHECK(same_file_bytes(fitted, build("fitted2.slab", "2")));
+    const drr_slab_accuracy a = accuracy_of(point), b = accuracy_of(fitted);
+    CHECK(a.fit_supersample == 0);
+    CHECK(b.fit_supersample == 2);
+    CHECK(b.rmse_median < a.rmse_median);
+    CHECK(b.psnr_median_db > a.psnr_median_db + 0.5);  // measured 29.3 -> 30.7 dB here
+    CHECK(mentions(run(slab_tool + " --info " + fitted), "least-squares fitted to slices 2 times finer"));
+    const Result bad = run(slab_tool + " --scene " + lf.write_scene("bad.json", R"(, "fit_supersample": 5)") + " --plan");
+    CHECK(bad.exit_code != 0);
+    CHECK_MESSAGE(mentions(bad, "slab.fit_supersample"), bad.output);
+}
+
 TEST_CASE("drr-render --method lightfield: close to Siddon in the search space, refusals named, loaded == borrowed") {
     LightFieldScene lf;
     const std::string slab_file = lf.build("view0.slab");

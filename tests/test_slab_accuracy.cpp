@@ -31,6 +31,7 @@ drr_slab_accuracy measured() {
     a.poses = 40;
     a.seed = 7;
     a.reference_method = DRR_METHOD_SIDDON;
+    a.fit_supersample = 2;
     a.psnr_median_db = 46.5;
     a.psnr_worst_db = 43.25;
     a.rmse_median = 0.0175;
@@ -51,7 +52,7 @@ drr_slab_accuracy measured() {
 
 bool same_record(const drr_slab_accuracy &a, const drr_slab_accuracy &b) {
     return a.struct_size == b.struct_size && a.poses == b.poses && a.seed == b.seed &&
-           a.reference_method == b.reference_method && same_bits(a.psnr_median_db, b.psnr_median_db) &&
+           a.reference_method == b.reference_method && a.fit_supersample == b.fit_supersample && same_bits(a.psnr_median_db, b.psnr_median_db) &&
            same_bits(a.psnr_worst_db, b.psnr_worst_db) && same_bits(a.rmse_median, b.rmse_median) &&
            same_bits(a.rmse_worst, b.rmse_worst) && same_bits(a.max_abs_error, b.max_abs_error) &&
            same_bits(a.edge_threshold, b.edge_threshold) && same_bits(a.top_bone_edge, b.top_bone_edge) &&
@@ -152,6 +153,8 @@ TEST_CASE("Accuracy record: each bad record or call has its own status, and leav
         bad("poses beyond 2^20", [](drr_slab_accuracy &r) { r.poses = (1 << 20) + 1; });
         bad("unmeasured with figures", [](drr_slab_accuracy &r) { r.poses = 0; });
         bad("reference method", [](drr_slab_accuracy &r) { r.reference_method = DRR_METHOD_LIGHTFIELD; });
+        bad("fit from 1 finer slice", [](drr_slab_accuracy &r) { r.fit_supersample = 1; });
+        bad("fit beyond 16", [](drr_slab_accuracy &r) { r.fit_supersample = 17; });
         bad("NaN PSNR", [](drr_slab_accuracy &r) { r.psnr_median_db = std::nan(""); });
         bad("worst above median", [](drr_slab_accuracy &r) { r.psnr_worst_db = r.psnr_median_db + 1.0; });
         bad("negative RMSE", [](drr_slab_accuracy &r) { r.rmse_median = -0.01; });

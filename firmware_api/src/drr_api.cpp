@@ -223,6 +223,7 @@ void copy_accuracy(const From &a, To *out) {
     out->poses = a.poses;
     out->seed = a.seed;
     out->reference_method = a.reference_method;
+    out->fit_supersample = a.fit_supersample;
     out->psnr_median_db = a.psnr_median_db;
     out->psnr_worst_db = a.psnr_worst_db;
     out->rmse_median = a.rmse_median;

@@ -249,7 +249,7 @@ drr_search_space read_search(const json &j, const std::string &where) {
 
 SlabSpec read_slab(const json &j, const std::string &where) {
     only_keys(j, {"focal_mm", "image_mm", "value_type", "file", "loaded", "target_psnr_db", "target_worst_psnr_db",
-                   "target_max_error"},
+                   "target_max_error", "fit_supersample"},
               where);
     SlabSpec slab;
     if (j.contains("focal_mm")) slab.focal_mm = number(j["focal_mm"], where + ".focal_mm");
@@ -276,6 +276,12 @@ SlabSpec read_slab(const json &j, const std::string &where) {
         slab.target_psnr_db = number(j["target_psnr_db"], where + ".target_psnr_db");
         if (!(slab.target_psnr_db > 0.0 && slab.target_psnr_db <= 120.0))
             fail(where + ".target_psnr_db", "must be above 0 and at most 120 dB");
+    }
+    if (j.contains("fit_supersample")) {
+        const double r = number(j["fit_supersample"], where + ".fit_supersample");
+        if (!(r == std::floor(r) && r >= 0.0 && r <= 4.0))
+            fail(where + ".fit_supersample", "must be 0 or 1 (point samples) or 2, 3, 4 (fitted)");
+        slab.fit_supersample = int(r);
     }
     if (j.contains("target_worst_psnr_db")) {
         slab.target_worst_psnr_db = number(j["target_worst_psnr_db"], where + ".target_worst_psnr_db");
@@ -457,6 +463,7 @@ std::string scene_json(const Scene &scene) {
              {"file", scene.slab.file},
              {"loaded", scene.slab.loaded}}}};
     if (scene.slab.target_psnr_db > 0.0) j["slab"]["target_psnr_db"] = scene.slab.target_psnr_db;
+    if (scene.slab.fit_supersample > 0) j["slab"]["fit_supersample"] = scene.slab.fit_supersample;
     if (scene.slab.target_worst_psnr_db > 0.0) j["slab"]["target_worst_psnr_db"] = scene.slab.target_worst_psnr_db;
     if (scene.slab.target_max_error > 0.0) j["slab"]["target_max_error"] = scene.slab.target_max_error;
     if (!scene.patient_setup.empty()) j["ct"]["patient_setup"] = scene.patient_setup;

@@ -21,6 +21,10 @@ struct SlabSpec {
     int32_t value_type = DRR_SLAB_U16;
     std::string file = "slab-view{view}.slab";  // where drr-slab writes view k's slab ({view} -> k)
     bool loaded = false;                        // the controller copies slabs into the context (else borrows them)
+    // 0 or 1: samples are the line integrals of the lattice's rays; r in 2..4: each slice is
+    // least-squares fitted to one rendered r times finer along s and t (slab_fit.hpp), which
+    // lowers the error at steps and kinks at no run-time cost and r^2 times the build's rays.
+    int fit_supersample = 0;
     // What the light field must reach on the scene's CT (0: no target, the spacings above are
     // used as they are): the median PSNR against Siddon over the measured poses, the worst
     // pose's PSNR, the largest absolute error (line-integral units), any of them. With one,

@@ -165,6 +165,11 @@ std::string describe_accuracy(const drr_slab_accuracy &a) {
                   a.edge_threshold, 100.0 * a.top_skin_edge, 100.0 * a.top_elsewhere, 100.0 * a.area_bone_edge,
                   100.0 * a.area_skin_edge, 100.0 * a.area_elsewhere);
     std::string out = text;
+    if (a.fit_supersample >= 2) {
+        std::snprintf(text, sizeof text, "samples          least-squares fitted to slices %d times finer\n",
+                      a.fit_supersample);
+        out += text;
+    }
     if (a.target_psnr_db > 0.0) {
         std::snprintf(text, sizeof text, "target           median PSNR >= %.1f dB\n", a.target_psnr_db);
         out += text;

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "common/slab_build.hpp"
 
+#include "common/slab_fit.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -38,12 +40,22 @@ std::vector<float> build_slices(SlabBuilder &builder, const drr_slab_info &info,
                                 Progress *progress) {
     const std::size_t per_slice = std::size_t(info.s.count) * std::size_t(info.t.count);
     std::vector<float> samples(std::size_t(end - first) * per_slice);
+    const int r = builder.scene.slab.fit_supersample;
+    const bool fit = r >= 2;
+    const drr_slab_info fine = fit ? fine_slice_info(info, r) : info;
+    std::vector<float> fine_slice(fit ? std::size_t(fine.s.count) * std::size_t(fine.t.count) : 0);
     for (std::uint64_t slice = first; slice < end; ++slice) {
         const int32_t iu = int32_t(slice / std::uint64_t(info.v.count));
         const int32_t iv = int32_t(slice % std::uint64_t(info.v.count));
-        check(drr_slab_render_slice(builder.session.context(), &info, iu, iv,
-                                    samples.data() + std::size_t(slice - first) * per_slice, per_slice),
-              "drr_slab_render_slice");
+        float *out = samples.data() + std::size_t(slice - first) * per_slice;
+        if (fit) {
+            check(drr_slab_render_slice(builder.session.context(), &fine, iu, iv, fine_slice.data(), fine_slice.size()),
+                  "drr_slab_render_slice (fine)");
+            fit_slice(info, r, fine_slice.data(), out);
+        } else {
+            check(drr_slab_render_slice(builder.session.context(), &info, iu, iv, out, per_slice),
+                  "drr_slab_render_slice");
+        }
         if (progress != nullptr) progress->advance(1);
     }
     return samples;

@@ -27,7 +27,9 @@ struct SlabBuilder {
     drr_slab_info plan(int view, double focal_mm, double image_mm) const;
 };
 
-// Slices [first, end) of the slab (numbered iu * v.count + iv), float32, slab order.
+// Slices [first, end) of the slab (numbered iu * v.count + iv), float32, slab order: point samples
+// of the line integral, or with the scene's slab.fit_supersample r >= 2 each slice least-squares
+// fitted to a slice rendered r times finer along s and t (common/slab_fit.hpp; r^2 times the rays).
 std::vector<float> build_slices(SlabBuilder &builder, const drr_slab_info &info, std::uint64_t first, std::uint64_t end,
                                 Progress *progress);
 

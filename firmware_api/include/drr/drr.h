@@ -539,6 +539,10 @@ typedef struct drr_slab_accuracy {
                                  below is 0 */
     uint32_t seed;            /* of the random poses */
     int32_t reference_method; /* DRR_METHOD_SIDDON (the exact walk) or DRR_METHOD_TRILINEAR */
+    int32_t fit_supersample;  /* how the samples were made: 0, the line integrals of the lattice's
+                                 rays; r in 2..16, each (u, v) slice least-squares fitted to one
+                                 rendered r times finer along s and t (what the light field then
+                                 interpolates is closer to the exact DRR at steps and kinks) */
     double psnr_median_db;    /* median over the poses of 20 log10(reference range / RMSE); +infinity
                                  for a pose the light field renders exactly */
     double psnr_worst_db;     /* the lowest pose's (<= psnr_median_db) */

@@ -28,16 +28,15 @@ auto doubles(Record &a) {
 
 template <typename Io>
 void fields(Io &io, SlabAccuracy &a) {
-    std::uint32_t reserved = 0;  // keeps the doubles 8-byte aligned in the file
     io.i32(a.poses);
     io.word(a.seed);
     io.i32(a.reference_method);
-    io.word(reserved);
+    io.i32(a.fit_supersample);
     for (double *x : doubles(a)) io.f64(*x);
 }
 
 bool empty(const SlabAccuracy &a) {
-    if (a.poses != 0 || a.seed != 0 || a.reference_method != 0) return false;
+    if (a.poses != 0 || a.seed != 0 || a.reference_method != 0 || a.fit_supersample != 0) return false;
     for (const double *x : doubles(a))
         if (*x != 0.0) return false;
     return true;
@@ -62,6 +61,8 @@ Status check_slab_accuracy(const SlabAccuracy &a) {
         return empty(a) ? Status::ok : Status::format;
     }
     if (a.reference_method != int(Method::siddon) && a.reference_method != int(Method::trilinear))
+        return Status::format;
+    if (a.fit_supersample < 0 || a.fit_supersample == 1 || a.fit_supersample > max_fit_supersample)
         return Status::format;
     if (std::isnan(a.psnr_median_db) || std::isnan(a.psnr_worst_db) || !(a.psnr_worst_db <= a.psnr_median_db))
         return Status::format;

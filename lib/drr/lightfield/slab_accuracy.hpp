@@ -16,12 +16,14 @@ namespace drr {
 inline constexpr std::uint32_t slab_accuracy_version = 1;
 inline constexpr std::size_t slab_accuracy_offset = 640;  // the header's fields end at byte 516
 inline constexpr int max_accuracy_poses = 1 << 20;
+inline constexpr int max_fit_supersample = 16;
 
 // See drr.h, drr_slab_accuracy, for what each field means.
 struct SlabAccuracy {
     int poses = 0;  // 0: not measured, and every other field 0
     std::uint32_t seed = 0;
     int reference_method = 0;
+    int fit_supersample = 0;  // how the samples were made: 0 point samples, 2..max fitted
     double psnr_median_db = 0.0, psnr_worst_db = 0.0;
     double rmse_median = 0.0, rmse_worst = 0.0;
     double max_abs_error = 0.0;
