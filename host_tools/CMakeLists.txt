@@ -52,3 +52,8 @@ target_link_libraries(drr-bench PRIVATE drr_peer CLI11::CLI11)
 
 install(TARGETS drr-render drr-phantom drr-slab drr-register drr-register-bench drr-capture-range drr-sweep drr-bench
   RUNTIME DESTINATION bin)
+
+# The light-field lab (issue 18, part 3): interpolation variants prototyped on the host, the
+# source of docs/benchmarks.md's table of ideas; an experiment harness, not installed.
+add_executable(drr-lf-lab lab/lf_lab.cpp)
+target_link_libraries(drr-lf-lab PRIVATE drr_tool_common CLI11::CLI11)

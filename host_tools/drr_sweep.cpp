@@ -22,6 +22,7 @@
 #include "common/parse.hpp"
 #include "common/scene.hpp"
 #include "common/session.hpp"
+#include "common/slab_accuracy.hpp"
 #include "common/slab_build.hpp"
 #include "common/slab_file.hpp"
 #include "common/tool_main.hpp"
@@ -86,18 +87,6 @@ std::vector<Sampling> parse_samplings(const std::string &text) {
         at = comma + 1;
     }
     return out;
-}
-
-// Poses drawn uniformly from the search space, the same for every run with the same seed.
-std::vector<drr_pose> random_poses(const drr_search_space &s, int count, unsigned seed) {
-    std::mt19937_64 random(seed);
-    std::vector<drr_pose> poses;
-    for (int p = 0; p < count; ++p) {
-        double x[6];
-        for (int k = 0; k < 6; ++k) x[k] = std::uniform_real_distribution<double>(s.lo[k], s.hi[k])(random);
-        poses.push_back(drr_pose{x[0], x[1], x[2], x[3], x[4], x[5]});
-    }
-    return poses;
 }
 
 // One way of rendering raced against others: a view of the session and a method.

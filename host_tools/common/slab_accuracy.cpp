@@ -33,6 +33,17 @@ double gradient(const std::vector<float> &r, int cols, int rows, int a, int b) {
 
 }  // namespace
 
+std::vector<drr_pose> random_poses(const drr_search_space &s, int count, unsigned seed) {
+    std::mt19937_64 random(seed);
+    std::vector<drr_pose> poses;
+    for (int p = 0; p < count; ++p) {
+        double x[6];
+        for (int k = 0; k < 6; ++k) x[k] = std::uniform_real_distribution<double>(s.lo[k], s.hi[k])(random);
+        poses.push_back(drr_pose{x[0], x[1], x[2], x[3], x[4], x[5]});
+    }
+    return poses;
+}
+
 std::vector<drr_pose> accuracy_poses(const drr_search_space &s, int count, unsigned seed) {
     if (count < 1) throw std::invalid_argument("accuracy poses: at least one");
     std::vector<drr_pose> poses;

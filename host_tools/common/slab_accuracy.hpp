@@ -12,6 +12,9 @@
 
 namespace drr::tools {
 
+// `count` poses drawn uniformly from the search space, the same for every run with the same seed.
+std::vector<drr_pose> random_poses(const drr_search_space &search, int count, unsigned seed);
+
 // `count` poses of the search space, the same for the same seed: its centre, the centres of its
 // 12 faces, then as many of its 64 corners as random interior poses (corners drawn without
 // repeats, at most 64). With fewer than 13, the first `count` of centre and faces.
