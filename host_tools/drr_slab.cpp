@@ -182,6 +182,7 @@ int build(const Options &o, const Scene &scene) {
     if (o.plan_only) return 0;
 
     const auto [shard_index, shard_count] = o.shard.empty() ? std::pair<int, int>{0, 1} : parse_shard(o.shard);
+    bool any_missed = false;
     for (std::size_t k = 0; k < plans.size(); ++k) {
         drr_slab_info info = plans[k];
         const std::uint64_t slices = std::uint64_t(info.u.count) * std::uint64_t(info.v.count);
@@ -196,21 +197,30 @@ int build(const Options &o, const Scene &scene) {
             const SlabBlob blob = make_slab_blob(info, payload.data());
             drr_slab_accuracy accuracy{};
             accuracy.struct_size = sizeof accuracy;
+            bool missed_target = false;
             if (o.check_poses > 0) {
                 accuracy = measure(builder, int(k), blob, o);
                 accuracy.target_psnr_db = scene.slab.target_psnr_db;
                 accuracy.target_worst_psnr_db = scene.slab.target_worst_psnr_db;
                 accuracy.target_max_error = scene.slab.target_max_error;
                 print_accuracy(int(k), accuracy);
-                if (scene.slab.has_target())
+                if (scene.slab.has_target()) {
                     std::printf("view %zu: predicted median %.1f dB, worst %.1f dB, largest error %.3g; measured %.1f, "
                                 "%.1f, %.3g\n",
                                 k, predicted[k].psnr_median_db, predicted[k].psnr_worst_db,
                                 predicted[k].max_abs_error, accuracy.psnr_median_db, accuracy.psnr_worst_db,
                                 accuracy.max_abs_error);
+                    const SlabTarget target{scene.slab.target_psnr_db, scene.slab.target_worst_psnr_db,
+                                            scene.slab.target_max_error};
+                    if (!meets_target(accuracy, target)) missed_target = true;
+                }
             }
             write_slab_file(path, info, payload.data(), &accuracy);
             std::printf("wrote %s\n", path.c_str());
+            if (missed_target)
+                std::fprintf(stderr, "drr-slab: view %zu's slab misses the target the pilot predicted it to meet (its "
+                                     "record says by how much)\n", k);
+            any_missed = any_missed || missed_target;
         } else {
             // Shards hold float32 (the U16 scale needs the whole slab, which the merge sees) and
             // name the whole slab's value type, so that the merge needs nothing but them.
@@ -222,7 +232,7 @@ int build(const Options &o, const Scene &scene) {
             std::printf("wrote %s\n", shard_path(path, shard_index, shard_count).c_str());
         }
     }
-    return 0;
+    return any_missed ? 2 : 0;
 }
 
 // Whole-slab headers agree on everything but the shard and the payload.
@@ -287,10 +297,21 @@ int measure_file(const Options &o, const Scene &scene) {
         check(status, "drr_attach_slab (" + o.measure + ")");
         check(drr_detach_slab(builder.session.context(), k), "drr_detach_slab");
         drr_slab_accuracy accuracy = measure(builder, k, blob, o);
+        // How the samples were made and what they were planned for are the slab's, when it said
+        // so; else the scene's (a merged slab has no record: its shards came from this scene).
         const drr_slab_accuracy before = read_slab_accuracy_file(o.measure);
-        accuracy.target_psnr_db = before.target_psnr_db;
-        accuracy.target_worst_psnr_db = before.target_worst_psnr_db;
-        accuracy.target_max_error = before.target_max_error;
+        if (before.poses > 0) {
+            accuracy.fit_supersample = before.fit_supersample;
+            accuracy.target_psnr_db = before.target_psnr_db;
+            accuracy.target_worst_psnr_db = before.target_worst_psnr_db;
+            accuracy.target_max_error = before.target_max_error;
+        } else {
+            accuracy.target_psnr_db = scene.slab.target_psnr_db;
+            accuracy.target_worst_psnr_db = scene.slab.target_worst_psnr_db;
+            accuracy.target_max_error = scene.slab.target_max_error;
+            std::printf("no record in %s: samples taken as made as the scene says (fit_supersample %d)\n",
+                        o.measure.c_str(), scene.slab.fit_supersample);
+        }
         print_accuracy(k, accuracy);
         write_slab_accuracy_file(o.measure, accuracy);
         std::printf("recorded in %s\n", o.measure.c_str());
@@ -303,7 +324,13 @@ int measure_file(const Options &o, const Scene &scene) {
 int run(const Options &o) {
     if (!o.info.empty()) {
         std::fputs(describe_slab(read_slab_header_file(o.info)).c_str(), stdout);
-        std::fputs(describe_accuracy(read_slab_accuracy_file(o.info)).c_str(), stdout);
+        // A record this build cannot read (a later version, or refused) does not make the slab,
+        // which attaches without it, unreadable here.
+        try {
+            std::fputs(describe_accuracy(read_slab_accuracy_file(o.info)).c_str(), stdout);
+        } catch (const std::runtime_error &e) {
+            std::printf("accuracy         not shown: %s\n", e.what());
+        }
         return 0;
     }
     if (o.merge) return merge(o);

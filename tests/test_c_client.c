@@ -56,7 +56,8 @@ static void light_field_client(drr_context *builder, drr_context *ctx, float *im
     accuracy.poses = 1;
     accuracy.reference_method = DRR_METHOD_SIDDON;
     accuracy.psnr_median_db = accuracy.psnr_worst_db = 50.0;
-    accuracy.area_elsewhere = 1.0;
+    accuracy.rmse_median = accuracy.rmse_worst = accuracy.max_abs_error = 0.01;
+    accuracy.area_elsewhere = accuracy.top_elsewhere = 1.0;
     expect(drr_slab_write_accuracy(&accuracy, blob, DRR_SLAB_HEADER_BYTES) == DRR_OK, "accuracy written");
     accuracy.psnr_median_db = 0.0;
     expect(drr_slab_read_accuracy(blob, DRR_SLAB_HEADER_BYTES, &accuracy) == DRR_OK && accuracy.psnr_median_db == 50.0,

@@ -604,7 +604,8 @@ TEST_CASE("drr-slab with a slab target chooses spacings that meet it on the scen
     const double spacings[] = {2, 1.5, 1.2, 1, 0.85, 0.75, 0.6, 0.5, 0.4, 0.3};
     const double *at = std::find(std::begin(spacings), std::end(spacings), info.image_mm);
     REQUIRE(at != std::end(spacings));
-    if (at != std::begin(spacings)) {
+    REQUIRE_MESSAGE(at != std::begin(spacings), "the coarsest spacing met the target: the check below would not run");
+    {
         std::string text = file_bytes(lf.scene);
         const std::string from = R"("focal_mm": 20, "image_mm": 6)";
         const std::size_t where = text.find(from);

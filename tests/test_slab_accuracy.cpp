@@ -162,6 +162,12 @@ TEST_CASE("Accuracy record: each bad record or call has its own status, and leav
         bad("largest error below RMSE", [](drr_slab_accuracy &r) { r.max_abs_error = r.rmse_worst / 2; });
         bad("infinite RMSE", [](drr_slab_accuracy &r) { r.rmse_worst = INFINITY; });
         bad("exact but an RMSE", [](drr_slab_accuracy &r) { r.psnr_median_db = r.psnr_worst_db = INFINITY; });
+        bad("no error but a finite PSNR", [](drr_slab_accuracy &r) {
+            r.rmse_median = r.rmse_worst = r.max_abs_error = 0.0;
+            r.top_bone_edge = r.top_skin_edge = r.top_elsewhere = 0.0;
+        });
+        bad("infinite largest error", [](drr_slab_accuracy &r) { r.max_abs_error = INFINITY; });
+        bad("infinite edge threshold", [](drr_slab_accuracy &r) { r.edge_threshold = INFINITY; });
         bad("negative edge threshold", [](drr_slab_accuracy &r) { r.edge_threshold = -1.0; });
         bad("shares not summing to 1", [](drr_slab_accuracy &r) { r.top_elsewhere = 0.5; });
         bad("a share above 1", [](drr_slab_accuracy &r) {

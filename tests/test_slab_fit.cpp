@@ -87,6 +87,29 @@ TEST_CASE("Fitted slab slices: the interpolation of known samples gives those sa
     }
 }
 
+// Line integrals do not fall to 0 beyond the slab's last sample: a constant or a linear slice,
+// non-zero up to the fine slice's edges, must come back as it is (the fit once read the margin
+// and biased the end samples by 17-24%).
+TEST_CASE("Fitted slab slices: a constant and a linear slice come back as they are, ends included") {
+    const int cols = 8, rows = 6;
+    for (const int r : {2, 3, 4}) {
+        CAPTURE(r);
+        const int fs = (cols + 1) * r + 1, ft = (rows + 1) * r + 1;
+        std::vector<float> constant(std::size_t(fs) * std::size_t(ft), 2.5f), linear(constant.size());
+        // Linear in s and t, positive everywhere: 1 + 0.1 s + 0.05 t in sample units.
+        for (int j = 0; j < ft; ++j)
+            for (int i = 0; i < fs; ++i)
+                linear[std::size_t(j * fs + i)] = float(1.0 + 0.1 * (double(i) / r - 1.0) + 0.05 * (double(j) / r - 1.0));
+        std::vector<float> fitted(std::size_t(cols * rows));
+        fit_slice(slice_info(cols, rows), r, constant.data(), fitted.data());
+        for (const float x : fitted) CHECK(x == doctest::Approx(2.5).epsilon(1e-6));
+        fit_slice(slice_info(cols, rows), r, linear.data(), fitted.data());
+        for (int b = 0; b < rows; ++b)
+            for (int a = 0; a < cols; ++a)
+                CHECK(fitted[std::size_t(b * cols + a)] == doctest::Approx(1.0 + 0.1 * a + 0.05 * b).epsilon(1e-6));
+    }
+}
+
 TEST_CASE("Fitted slab slices: on a step they interpolate closer than point samples, and stay >= 0") {
     const int cols = 9, rows = 5, r = 3;
     const int fs = (cols + 1) * r + 1, ft = (rows + 1) * r + 1;

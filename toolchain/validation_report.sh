@@ -26,11 +26,11 @@ for ct in "${cts[@]}"; do scenes+=(--scene "${ct}_wide.json"); done
   --reference-step 0.5 --csv sweep.csv --svg sweep.svg --markdown sweep.md > sweep.log
 for ct in "${cts[@]}"; do
   # The scene with the target in its slab section; its slabs under names of their own.
-  sed 's/"loaded": false}/"loaded": false, "target_psnr_db": 45, "target_worst_psnr_db": 43}/; s/-view{view}\.slab/-target-view{view}.slab/' \
+  sed 's/"loaded": false}/"loaded": false, "target_psnr_db": 45, "target_worst_psnr_db": 43}/; s/-view{view}\.slab/-t-view{view}.slab/' \
     "$ct.json" > "${ct}_target.json"
   status=0
-  "$build/host_tools/drr-slab" --scene "${ct}_target.json" > "target-$ct.log" 2>/dev/null || status=$?
-  echo "drr-slab exit $status" >> "target-$ct.log"
+  "$build/host_tools/drr-slab" --scene "${ct}_target.json" > "target-$ct.log" 2> "target-$ct.err" || status=$?
+  echo "EXIT $status" >> "target-$ct.log"  # 2: a view cannot reach the target (target-CT.err says how close)
   "$build/host_tools/drr-register-bench" --scene "$ct.json" --trials 20 --raycast-trials 5 --one-view-trials 0 \
     --measures ncc,gc --raycast-measures ncc --optimizers best-neighbour --levels 3 \
     --csv "register-$ct.csv" --markdown "register-$ct.md" > "register-$ct.log" 2>/dev/null

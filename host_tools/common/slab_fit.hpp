@@ -13,7 +13,7 @@ namespace drr::tools {
 
 // The plan of the fine slice that fits `info`'s slices: the same planes, s and t at step / r from
 // one sample spacing before the first sample to one after the last (fine index r * (k + 1) is
-// sample k).
+// sample k); the fit reads the part from the first sample to the last.
 drr_slab_info fine_slice_info(const drr_slab_info &info, int r);
 
 // The fitted slice (s.count x t.count, s fastest) from the fine one (fine_slice_info's counts),

@@ -2,6 +2,8 @@
 #include "common/slab_planner.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "common/parse.hpp"
@@ -58,11 +60,15 @@ const std::vector<double> &planner_image_spacings() {
 
 namespace {
 
-// How close a measured trial comes to the target: larger is closer.
+// How close a measured trial comes to the target: its smallest margin in dB over the targets set
+// (negative where it misses; an error ratio counts as 20 log10 of it). Larger is closer.
 double closeness(const SamplingTrial &t, const SlabTarget &target) {
-    if (target.psnr_db > 0.0) return t.predicted.psnr_median_db;
-    if (target.worst_psnr_db > 0.0) return t.predicted.psnr_worst_db;
-    return -t.predicted.max_abs_error;
+    double margin = std::numeric_limits<double>::infinity();
+    if (target.psnr_db > 0.0) margin = std::min(margin, t.predicted.psnr_median_db - target.psnr_db);
+    if (target.worst_psnr_db > 0.0) margin = std::min(margin, t.predicted.psnr_worst_db - target.worst_psnr_db);
+    if (target.max_error > 0.0)
+        margin = std::min(margin, 20.0 * std::log10(target.max_error / std::max(t.predicted.max_abs_error, 1e-300)));
+    return margin;
 }
 
 }  // namespace

@@ -12,14 +12,20 @@
 // sample). So the prediction is a measurement, not a model; a model fitted to pilot points would
 // need no fewer renders to be trusted on a CT unlike the ones it was fitted on. Its cost is some
 // 16 slices of one pose's rays per pose and sampling, about a tenth of a second per pose at
-// 512^2 on this machine, against seconds to minutes for a whole slab.
+// 512^2 on this machine (r^2 times that with fitted samples), against seconds to minutes for a
+// whole slab. With fitted samples (slab.fit_supersample) the claim is approximate: a fitted
+// sample depends on its slice's extent through the least-squares solve, so the pilot's small
+// slab differs from the whole slab's near the image's edge; drr-slab measures the built slab and
+// exits 2 when it misses what the pilot predicted.
 //
 // The search: for each focal spacing of a fixed list, bisection over a fixed list of image
 // spacings (coarse to fine) for the coarsest that meets the target, among those whose whole slab
 // fits the byte limit (bytes come from planning alone); then the fewest bytes among those found.
-// Bisection assumes the error falls as the image spacing does, which held on every CT measured
-// (docs/benchmarks.md); the value type stays the scene's (u16 gives float32's error to three
-// digits at half the bytes).
+// Bisection assumes the error falls as the image spacing does. The median nearly does; the
+// worst pose not always (the validation set's blocks, lateral view: 40.2 dB at 1.2 mm, 36.2 at
+// 1.0), so the slab chosen always meets the target, as measured, but a smaller one may exist,
+// and "best reachable" is the best of those tried. The value type stays the scene's (u16 gives
+// float32's error to three digits at half the bytes).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -75,9 +81,9 @@ const std::vector<double> &planner_focal_spacings();
 const std::vector<double> &planner_image_spacings();
 
 // Chooses view `view`'s spacings for `target` within `max_bytes` (file bytes), in the scene's
-// value type. Not found: `chosen` is the measured trial closest to the target (highest median
-// PSNR, else highest worst PSNR, else lowest largest error, as the target names them), or, when no
-// slab fits at all, the smallest one tried (not measured).
+// value type. Not found: `chosen` is the measured trial closest to the target (the largest of
+// its smallest margins, in dB, over the targets set), or, when no slab fits at all, the smallest
+// one tried (not measured).
 SamplingPlan plan_sampling(SlabBuilder &builder, int view, const SlabTarget &target, std::uint64_t max_bytes,
                            SlabPilot &pilot);
 

@@ -545,7 +545,8 @@ typedef struct drr_slab_accuracy {
                                  interpolates is closer to the exact DRR at steps and kinks) */
     double psnr_median_db;    /* median over the poses of 20 log10(reference range / RMSE); +infinity
                                  for a pose the light field renders exactly */
-    double psnr_worst_db;     /* the lowest pose's (<= psnr_median_db) */
+    double psnr_worst_db;     /* the lowest pose's (<= psnr_median_db); +infinity exactly when
+                                 rmse_worst is 0 */
     double rmse_median;       /* median RMSE, line-integral units (>= 0) */
     double rmse_worst;        /* largest RMSE (>= rmse_median) */
     double max_abs_error;     /* largest |light field - reference| over every pixel of every pose

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <cstring>
 
 #include "drr/common/types.hpp"
@@ -70,7 +71,9 @@ Status check_slab_accuracy(const SlabAccuracy &a) {
         return Status::format;
     // An image's largest error is at least its RMS error.
     if (!finite_non_negative(a.max_abs_error) || a.max_abs_error < a.rmse_worst * (1.0 - 1e-9)) return Status::format;
-    if (std::isinf(a.psnr_worst_db) && a.psnr_worst_db > 0.0 && a.rmse_worst != 0.0) return Status::format;
+    // Every pose exact (RMSE 0) and a PSNR of +infinity at the worst pose say the same.
+    const bool all_exact = a.rmse_worst == 0.0;
+    if ((a.psnr_worst_db == std::numeric_limits<double>::infinity()) != all_exact) return Status::format;
     if (!finite_non_negative(a.edge_threshold)) return Status::format;
     if (!partition(a.top_bone_edge, a.top_skin_edge, a.top_elsewhere, a.max_abs_error == 0.0)) return Status::format;
     if (!partition(a.area_bone_edge, a.area_skin_edge, a.area_elsewhere, false)) return Status::format;
