@@ -77,13 +77,18 @@ std::string shard_path(const std::string &path, int k, int n) {
 // (the 2005 attenuation-field study reported 43 dB on patient CTs): say so, and where it lies.
 constexpr double low_psnr_db = 45.0;
 
-drr_slab_accuracy measure(SlabBuilder &builder, int view, const SlabBlob &blob, const Options &o) {
-    check(drr_attach_slab(builder.session.context(), view, blob.data(), blob.size()), "drr_attach_slab");
+// Measures the slab attached to `view` of the builder's context, and detaches it.
+drr_slab_accuracy measure_attached(SlabBuilder &builder, int view, const Options &o) {
     const std::vector<drr_pose> poses = accuracy_poses(builder.scene.search, o.check_poses, o.seed);
     drr_slab_accuracy accuracy = measure_slab_accuracy(builder.session, view, poses, o.seed);
     check(drr_detach_slab(builder.session.context(), view), "drr_detach_slab");
     accuracy.fit_supersample = builder.scene.slab.fit_supersample >= 2 ? builder.scene.slab.fit_supersample : 0;
     return accuracy;
+}
+
+drr_slab_accuracy measure(SlabBuilder &builder, int view, const SlabBlob &blob, const Options &o) {
+    check(drr_attach_slab(builder.session.context(), view, blob.data(), blob.size()), "drr_attach_slab");
+    return measure_attached(builder, view, o);
 }
 
 void print_accuracy(int view, const drr_slab_accuracy &a) {
@@ -295,11 +300,13 @@ int measure_file(const Options &o, const Scene &scene) {
         const drr_status status = drr_attach_slab(builder.session.context(), k, blob.data(), blob.size());
         if (status == DRR_ERR_MISMATCH) continue;
         check(status, "drr_attach_slab (" + o.measure + ")");
-        check(drr_detach_slab(builder.session.context(), k), "drr_detach_slab");
-        drr_slab_accuracy accuracy = measure(builder, k, blob, o);
+        // The record it had, read before the slab is measured (from the blob: the file's bytes).
+        drr_slab_accuracy before{};
+        before.struct_size = sizeof before;
+        check(drr_slab_read_accuracy(blob.data(), blob.size(), &before), "drr_slab_read_accuracy (" + o.measure + ")");
+        drr_slab_accuracy accuracy = measure_attached(builder, k, o);
         // How the samples were made and what they were planned for are the slab's, when it said
         // so; else the scene's (a merged slab has no record: its shards came from this scene).
-        const drr_slab_accuracy before = read_slab_accuracy_file(o.measure);
         if (before.poses > 0) {
             accuracy.fit_supersample = before.fit_supersample;
             accuracy.target_psnr_db = before.target_psnr_db;

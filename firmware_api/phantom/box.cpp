@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "phantom/box.hpp"
 
+#include "phantom/grid.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -11,20 +13,6 @@ namespace drr::phantom {
 namespace {
 
 const char *const axis_name[3] = {"x", "y", "z"};
-
-void check_grid(const char *fn, const std::array<int, 3> &dims, const std::array<double, 3> &spacing_mm) {
-    double count = 1.0;
-    for (int a = 0; a < 3; ++a) {
-        if (dims[a] < 1)
-            throw std::invalid_argument(std::string(fn) + ": dims along " + axis_name[a] + " must be >= 1, got " +
-                                        std::to_string(dims[a]));
-        if (!std::isfinite(spacing_mm[a]) || spacing_mm[a] <= 0.0)
-            throw std::invalid_argument(std::string(fn) + ": spacing along " + axis_name[a] +
-                                        " must be finite and > 0 mm, got " + std::to_string(spacing_mm[a]));
-        count *= dims[a];
-    }
-    if (count > double(1u << 30)) throw std::invalid_argument(std::string(fn) + ": more than 2^30 voxels requested");
-}
 
 void check_value(const char *what, double v, ct::VoxelKind kind) {
     if (!std::isfinite(v)) throw std::invalid_argument(std::string("make_box_phantom: ") + what + " must be finite");
@@ -51,7 +39,7 @@ constexpr Bump bumps[] = {
 ct::Volume make_box_phantom(std::array<int, 3> dims, std::array<double, 3> spacing_mm, std::array<double, 3> origin_mm,
                             std::array<int, 3> box_lo, std::array<int, 3> box_hi, double value, ct::VoxelKind kind,
                             double background) {
-    check_grid("make_box_phantom", dims, spacing_mm);
+    detail::check_grid("make_box_phantom", dims, spacing_mm);
     for (int a = 0; a < 3; ++a) {
         if (!std::isfinite(origin_mm[a]))
             throw std::invalid_argument(std::string("make_box_phantom: origin along ") + axis_name[a] + " must be finite");
@@ -111,7 +99,7 @@ double smooth_phantom_mu(std::array<int, 3> dims, std::array<double, 3> spacing_
 }
 
 ct::Volume make_smooth_phantom(std::array<int, 3> dims, std::array<double, 3> spacing_mm) {
-    check_grid("make_smooth_phantom", dims, spacing_mm);
+    detail::check_grid("make_smooth_phantom", dims, spacing_mm);
     ct::Volume vol;
     vol.dims = dims;
     vol.spacing_mm = spacing_mm;
