@@ -56,6 +56,10 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The same bits on every target (x86-64 vector or scalar paths, aarch64, armhf): no fused
+# multiply-adds the source does not spell. GCC contracts by default wherever the target has FMA
+# (aarch64 always, x86-64 with -march=x86-64-v3 or -mfma), Clang within expressions.
+add_compile_options(-ffp-contract=off)
 
 # Sanitizer builds (toolchain/sanitize.sh): everything with these -fsanitize= checks, any report
 # fatal. test_alloc, which counts heap calls through a malloc of its own, is left out of them.

@@ -25,10 +25,9 @@
 
 #define DRR_INLINE inline __attribute__((always_inline))
 
-// Floating-point contraction is left to the compiler: where the build targets FMA (x86-64-v3),
-// GCC and Clang fuse multiplies into adds, alike in every loop of the kernel, as every loop
-// computes a sample from the same expressions. Images then differ from a baseline build (and
-// from its AVX2 kernel chosen at run time, which has no FMA) in the last bits.
+// No floating-point contraction (the project builds with -ffp-contract=off, CMakeLists.txt): a
+// fused multiply-add would round differently from the multiply and add written here, and images
+// of an FMA target (aarch64, x86-64-v3) would then differ from a baseline build's in the last bits.
 
 namespace drr {
 namespace {
