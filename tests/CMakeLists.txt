@@ -70,6 +70,17 @@ add_executable(test_c_client test_c_client.c)
 target_link_libraries(test_c_client PRIVATE drr::drr m)
 add_test(NAME c_client COMMAND test_c_client)
 set_tests_properties(c_client PROPERTIES SKIP_RETURN_CODE 77)  # a build without Siddon
+# Golden images (issue 19): every method's images and slabs as digests, checked against the ones
+# the host wrote (tests/golden/images.txt), at 1 and 2 threads; a cross build runs it under qemu
+# against the same file. After a change that is meant to change images, rewrite the file on the
+# host: test_golden_images 2 tests/golden/images.txt --write (and say why in the commit).
+add_executable(test_golden_images golden_images.c)
+target_link_libraries(test_golden_images PRIVATE drr::drr)
+foreach(threads 1 2)
+  add_test(NAME golden_images_${threads}_threads
+    COMMAND test_golden_images ${threads} ${CMAKE_CURRENT_SOURCE_DIR}/golden/images.txt)
+  set_tests_properties(golden_images_${threads}_threads PROPERTIES SKIP_RETURN_CODE 77)
+endforeach()
 # Host-side tests: file formats, tools.
 if(DRR_BUILD_HOST_TOOLS)
   drr_add_test(test_io SOURCES test_io.cpp test_dicom.cpp LIBS drr_io)

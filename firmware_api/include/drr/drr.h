@@ -28,6 +28,17 @@
  *   spinning, and it keeps one team per calling thread, so contexts used from one thread must all
  *   have the same thread count (a different count makes it allocate a new team).
  *
+ * The same bits on every target
+ *   Built as this project builds it (CMakeLists.txt: -ffp-contract=off, no fused multiply-add the
+ *   source does not spell), every method gives bitwise the same images from the same inputs on
+ *   x86-64 (its AVX2 / AVX-512 paths or the scalar ones), aarch64 and armhf, float-mu and int16-HU
+ *   volumes, calibration curves and view outputs included, and light-field images from the same
+ *   slab bytes; drr_slab_render_slice() gives the same slab samples. Checked by the golden-image
+ *   test (tests/golden_images.c) on each. Not covered: drr_view_from_gantry() and pose rotations
+ *   use the C library's sin and cos, and exp for intensities, which differ in the last bit
+ *   between C libraries and targets at some arguments (glibc's sin at 26.2 degrees on x86-64
+ *   without FMA against aarch64): a view or pose built from such an angle can differ by an ulp.
+ *
  * Errors
  *   Every call returns a drr_status: DRR_OK (0) or a negative code. A failing call changes no
  *   output and no state. Status values are never renumbered.
