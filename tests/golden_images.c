@@ -236,6 +236,20 @@ int main(int argc, char **argv) {
     cfg.features = compiled & (DRR_FEATURE_SIDDON | DRR_FEATURE_TRILINEAR | DRR_FEATURE_LIGHTFIELD);
     cfg.calibration = 1;
 
+    /* Views alone at angles where the C library's sin and cos differ between targets (glibc on
+     * x86-64 without FMA against aarch64): the library's own must not. */
+    {
+        static const double libm_angles[4] = {26.2, 297.0, 342.0, -153.7};
+        for (i = 0; i < 4; ++i) {
+            drr_view view;
+            char name[NAME_CHARS];
+            memset(&view, 0, sizeof view);
+            check_status(drr_view_from_gantry(1000.0, 1500.0, libm_angles[i], COLS, ROWS, 2.0, &view),
+                         "drr_view_from_gantry");
+            snprintf(name, sizeof name, "view g%g", libm_angles[i]);
+            digest(name, &view, sizeof view);
+        }
+    }
     for (vt = 0; vt < 3; ++vt) {
         const size_t bytes = drr_context_size(&cfg);
         void *memory = NULL;
@@ -271,7 +285,7 @@ int main(int argc, char **argv) {
             check_status(drr_view_from_gantry(1000.0, 1500.0, gantry[v], COLS, ROWS, 2.0, &view),
                          "drr_view_from_gantry");
             snprintf(name, sizeof name, "view %s g%g", volume_names[vt], gantry[v]);
-            digest(name, &view, sizeof view);  /* the C library's sin and cos at these angles */
+            digest(name, &view, sizeof view); /* the library's own sin and cos */
             check_status(drr_set_view(ctx, v, &view), "drr_set_view");
             if (with_lightfield) build_slabs(ctx, v, volume_names[vt], gantry[v], blobs[v], blob_bytes[v]);
         }

@@ -33,11 +33,13 @@
  *   source does not spell), every method gives bitwise the same images from the same inputs on
  *   x86-64 (its AVX2 / AVX-512 paths or the scalar ones), aarch64 and armhf, float-mu and int16-HU
  *   volumes, calibration curves and view outputs included, and light-field images from the same
- *   slab bytes; drr_slab_render_slice() gives the same slab samples. Checked by the golden-image
- *   test (tests/golden_images.c) on each. Not covered: drr_view_from_gantry() and pose rotations
- *   use the C library's sin and cos, and exp for intensities, which differ in the last bit
- *   between C libraries and targets at some arguments (glibc's sin at 26.2 degrees on x86-64
- *   without FMA against aarch64): a view or pose built from such an angle can differ by an ulp.
+ *   slab bytes; drr_slab_render_slice() gives the same slab samples. drr_view_from_gantry() and
+ *   the pose's rotation use the library's own sine and cosine in degrees (exact at multiples of
+ *   90 degrees), not the C library's, whose last bit differs between targets at some angles.
+ *   Checked by the golden-image test (tests/golden_images.c) on each. Not covered: intensities
+ *   (drr_view_output.intensity) use the C library's expf, which can differ in the last bit
+ *   between C libraries (glibc on x86-64 with FMA differs from the others at one input, near
+ *   3.6e-28), and drr_register()'s mutual information uses log.
  *
  * Errors
  *   Every call returns a drr_status: DRR_OK (0) or a negative code. A failing call changes no

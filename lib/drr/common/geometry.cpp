@@ -6,10 +6,10 @@
 
 #include <Eigen/Geometry>
 
+#include "drr/common/trig.hpp"
+
 namespace drr {
 namespace {
-
-constexpr double degrees_to_radians = 3.14159265358979323846 / 180.0;
 
 bool all_finite(const double *values, int count) {
     for (int i = 0; i < count; ++i)
@@ -26,10 +26,15 @@ bool within_limits(const double *values, int count) {
 }  // namespace
 
 Mat3 rotation_from_pose(const Pose &pose) {
-    using Eigen::AngleAxisd;
-    const Mat3 rx = AngleAxisd(pose.rx_deg * degrees_to_radians, Vec3::UnitX()).toRotationMatrix();
-    const Mat3 ry = AngleAxisd(pose.ry_deg * degrees_to_radians, Vec3::UnitY()).toRotationMatrix();
-    const Mat3 rz = AngleAxisd(pose.rz_deg * degrees_to_radians, Vec3::UnitZ()).toRotationMatrix();
+    // The library's own sine and cosine (trig.hpp): the same rotation on every target.
+    double sx, cx, sy, cy, sz, cz;
+    sin_cos_degrees(pose.rx_deg, &sx, &cx);
+    sin_cos_degrees(pose.ry_deg, &sy, &cy);
+    sin_cos_degrees(pose.rz_deg, &sz, &cz);
+    Mat3 rx, ry, rz;
+    rx << 1.0, 0.0, 0.0, 0.0, cx, -sx, 0.0, sx, cx;
+    ry << cy, 0.0, sy, 0.0, 1.0, 0.0, -sy, 0.0, cy;
+    rz << cz, -sz, 0.0, sz, cz, 0.0, 0.0, 0.0, 1.0;
     return rz * ry * rx;
 }
 
@@ -71,11 +76,12 @@ Status view_from_gantry(double sad_mm, double sid_mm, double gantry_deg, int col
     const double values[4] = {sad_mm, sid_mm, gantry_deg, pixel_mm};
     if (!all_finite(values, 4)) return Status::not_finite;
     if (!(sad_mm > 0.0) || !(sid_mm > 0.0) || !(pixel_mm > 0.0) || cols < 1 || rows < 1) return Status::argument;
-    const double g = gantry_deg * degrees_to_radians;
-    const Vec3 beam_from(std::sin(g), 0.0, std::cos(g));  // isocentre towards the source
+    double sin_g, cos_g;
+    sin_cos_degrees(gantry_deg, &sin_g, &cos_g);  // exact at multiples of 90 degrees
+    const Vec3 beam_from(sin_g, 0.0, cos_g);       // isocentre towards the source
     const Vec3 source = sad_mm * beam_from;
     const Vec3 detector = -(sid_mm - sad_mm) * beam_from;
-    const Vec3 u(std::cos(g), 0.0, -std::sin(g));
+    const Vec3 u(cos_g, 0.0, -sin_g);
     const Vec3 v(0.0, -1.0, 0.0);
     ViewDesc view;
     for (int a = 0; a < 3; ++a) {

@@ -11,5 +11,6 @@ set(DRR_COMMON_SOURCES
   drr/common/planner.cpp
   drr/common/render.cpp
   drr/common/threads.cpp
+  drr/common/trig.cpp
   drr/common/view_output.cpp
   drr/common/volume.cpp)

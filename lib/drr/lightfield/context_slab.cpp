@@ -13,7 +13,8 @@ namespace {
 
 // How close a slab's recorded scene must be to the context's: positions and lengths in mm,
 // unit vectors. Far below any clinical tolerance, far above rounding differences between the
-// host that built the slab and the controller (their sin/cos may differ in the last bit).
+// host that built the slab and the controller (a view the caller computed with a sin and cos of
+// its own, or a slab built before the library had its own, trig.hpp).
 constexpr double same_mm = 1e-6;
 constexpr double same_direction = 1e-9;
 

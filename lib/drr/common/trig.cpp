@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "drr/common/trig.hpp"
+
+#include <cmath>
+
+namespace drr {
+namespace {
+
+constexpr double radians_per_degree = 3.14159265358979323846 / 180.0;
+
+// Taylor series on [0, pi/4], in Horner form; the first omitted terms are far
+// below an ulp there (sin: t^21/21! < 2e-22; cos: t^22/22! < 2e-23).
+double sin_near_zero(double t) {
+    const double t2 = t * t;
+    double p = -1.0 / 121645100408832000.0;  // -1/19!
+    p = p * t2 + 1.0 / 355687428096000.0;    // 1/17!
+    p = p * t2 - 1.0 / 1307674368000.0;      // -1/15!
+    p = p * t2 + 1.0 / 6227020800.0;         // 1/13!
+    p = p * t2 - 1.0 / 39916800.0;           // -1/11!
+    p = p * t2 + 1.0 / 362880.0;             // 1/9!
+    p = p * t2 - 1.0 / 5040.0;               // -1/7!
+    p = p * t2 + 1.0 / 120.0;                // 1/5!
+    p = p * t2 - 1.0 / 6.0;                  // -1/3!
+    return t + t * (t2 * p);
+}
+
+double cos_near_zero(double t) {
+    const double t2 = t * t;
+    double p = 1.0 / 2432902008176640000.0;  // 1/20!
+    p = p * t2 - 1.0 / 6402373705728000.0;   // -1/18!
+    p = p * t2 + 1.0 / 20922789888000.0;     // 1/16!
+    p = p * t2 - 1.0 / 87178291200.0;        // -1/14!
+    p = p * t2 + 1.0 / 479001600.0;          // 1/12!
+    p = p * t2 - 1.0 / 3628800.0;            // -1/10!
+    p = p * t2 + 1.0 / 40320.0;              // 1/8!
+    p = p * t2 - 1.0 / 720.0;                // -1/6!
+    p = p * t2 + 1.0 / 24.0;                 // 1/4!
+    // 1 - t^2/2 + t^4 p(t^2), the small terms summed first.
+    return 1.0 + t2 * (t2 * p - 0.5);
+}
+
+}  // namespace
+
+void sin_cos_degrees(double degrees, double *sine, double *cosine) {
+    // sin is odd and cos even: work on |degrees|, exactly.
+    const bool negative = degrees < 0.0;
+    double r = std::fmod(negative ? -degrees : degrees, 360.0);  // exact, in [0, 360)
+    // The quadrant and the angle within it: each subtraction is exact (Sterbenz:
+    // r lies within a factor of two of the multiple of 90 taken off).
+    int quadrant = 0;
+    if (r >= 270.0) {
+        quadrant = 3;
+        r -= 270.0;
+    } else if (r >= 180.0) {
+        quadrant = 2;
+        r -= 180.0;
+    } else if (r >= 90.0) {
+        quadrant = 1;
+        r -= 90.0;
+    }
+    // r in [0, 90): at most 45 degrees from 0 or from 90 (90 - r is exact for r
+    // in (45, 90)).
+    double s, c;
+    if (r <= 45.0) {
+        const double t = r * radians_per_degree;
+        s = sin_near_zero(t);
+        c = cos_near_zero(t);
+    } else {
+        const double t = (90.0 - r) * radians_per_degree;
+        s = cos_near_zero(t);
+        c = sin_near_zero(t);
+    }
+    // A NaN (from a NaN or an infinity) matched no quadrant and passes through
+    // the polynomials.
+    double out_s = s, out_c = c;
+    switch (quadrant) {
+        case 1:
+            out_s = c;
+            out_c = -s;
+            break;
+        case 2:
+            out_s = -s;
+            out_c = -c;
+            break;
+        case 3:
+            out_s = -c;
+            out_c = s;
+            break;
+        default: break;
+    }
+    *sine = negative ? -out_s : out_s;
+    *cosine = out_c;
+}
+
+}  // namespace drr
