@@ -57,7 +57,8 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # The same bits on every target (x86-64 vector or scalar paths, aarch64, armhf): no fused
-# multiply-adds the source does not spell. GCC contracts by default wherever the target has FMA
+# multiply-adds the source does not spell (intrinsics are what they say: Eigen's vectorised
+# eigensolver, in registration only, fuses on aarch64; drr.h says so). GCC contracts by default wherever the target has FMA
 # (aarch64 always, x86-64 with -march=x86-64-v3 or -mfma), Clang within expressions.
 add_compile_options(-ffp-contract=off)
 

@@ -175,7 +175,11 @@ static void build_slabs(drr_context *ctx, int v, const char *volume_name, double
         }
         typed.payload_bytes = n * per;
         blob_bytes[t] = DRR_SLAB_HEADER_BYTES + n * per;
-        if (posix_memalign((void **)&blobs[t], DRR_SLAB_ALIGNMENT, blob_bytes[t]) != 0) exit(1);
+        {
+            void *memory = NULL;
+            if (posix_memalign(&memory, DRR_SLAB_ALIGNMENT, blob_bytes[t]) != 0) exit(1);
+            blobs[t] = (unsigned char *)memory;
+        }
         check_status(drr_slab_encode_values(values, n, slab_types[t], typed.scale, blobs[t] + DRR_SLAB_HEADER_BYTES),
                      "drr_slab_encode_values");
         check_status(drr_slab_checksum(blobs[t] + DRR_SLAB_HEADER_BYTES, n * per, &typed.payload_checksum),
@@ -281,7 +285,7 @@ int main(int argc, char **argv) {
         for (v = 0; v < VIEWS; ++v) {
             drr_view view;
             char name[NAME_CHARS];
-            memset(&view, 0, sizeof view); /* padding included: the digest reads every byte */
+            memset(&view, 0, sizeof view);
             check_status(drr_view_from_gantry(1000.0, 1500.0, gantry[v], COLS, ROWS, 2.0, &view),
                          "drr_view_from_gantry");
             snprintf(name, sizeof name, "view %s g%g", volume_names[vt], gantry[v]);
@@ -318,6 +322,11 @@ int main(int argc, char **argv) {
     if (written) {
         if (fclose(written) != 0) return 1;
         return 0;
+    }
+    /* A build with every method must have checked every golden line: a skipped case fails. */
+    if (with_trilinear && with_lightfield && checked != golden_count) {
+        fprintf(stderr, "golden_images: %d digests checked, the golden file holds %d\n", checked, golden_count);
+        ++failures;
     }
     if (failures > 0) {
         fprintf(stderr, "golden_images: %d of %d digests differ from %s\n", failures, checked, argv[2]);

@@ -26,7 +26,7 @@ for ct in "${cts[@]}"; do scenes+=(--scene "$ct.json"); done
 for ct in "${cts[@]}"; do scenes+=(--scene "${ct}_wide.json"); done
 "$build/host_tools/drr-sweep" "${scenes[@]}" --views all --samplings 10/0.75 --types u16 --poses 16 --repeats 3 \
   --reference-step 0.5 --csv sweep.csv --svg sweep.svg --markdown sweep.md > sweep.log
-"$build/host_tools/drr-sweep" "${scenes[@]:0:8}" --views all --samplings 10/0.75 --types u16 --poses 16 --repeats 5 \
+"$build/host_tools/drr-sweep" "${scenes[@]:0:$((2 * ${#cts[@]}))}" --views all --samplings 10/0.75 --types u16 --poses 16 --repeats 5 \
   --reference-step 0.5 --fit-supersample 2 --csv sweep-fit2.csv --svg sweep-fit2.svg --markdown sweep-fit2.md > sweep-fit2.log
 for ct in "${cts[@]}"; do
   # The scene with the target in its slab section; its slabs under names of their own.

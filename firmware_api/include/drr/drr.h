@@ -38,8 +38,10 @@
  *   90 degrees), not the C library's, whose last bit differs between targets at some angles.
  *   Checked by the golden-image test (tests/golden_images.c) on each. Not covered: intensities
  *   (drr_view_output.intensity) use the C library's expf, which can differ in the last bit
- *   between C libraries (glibc on x86-64 with FMA differs from the others at one input, near
- *   3.6e-28), and drr_register()'s mutual information uses log.
+ *   between C libraries (glibc's FMA variant on x86-64 differs from the others at one input,
+ *   -63.0995, an intensity near 3.6e-28); and drr_register(), not in the golden set: its mutual
+ *   information uses the C library's log, and its firmness analysis Eigen's eigensolver, whose
+ *   vector code uses fused multiply-adds on aarch64 whatever the compiler's flags.
  *
  * Errors
  *   Every call returns a drr_status: DRR_OK (0) or a negative code. A failing call changes no

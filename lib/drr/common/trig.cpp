@@ -88,8 +88,9 @@ void sin_cos_degrees(double degrees, double *sine, double *cosine) {
             break;
         default: break;
     }
-    *sine = negative ? -out_s : out_s;
-    *cosine = out_c;
+    // + 0.0 turns a negative zero into +0 (cos 90 is 0, not -0); it changes no other value.
+    *sine = (negative ? -out_s : out_s) + 0.0;
+    *cosine = out_c + 0.0;
 }
 
 }  // namespace drr
