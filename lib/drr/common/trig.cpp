@@ -8,35 +8,32 @@ namespace {
 
 constexpr double radians_per_degree = 3.14159265358979323846 / 180.0;
 
-// Taylor series on [0, pi/4], in Horner form; the first omitted terms are far
-// below an ulp there (sin: t^21/21! < 2e-22; cos: t^22/22! < 2e-23).
-double sin_near_zero(double t) {
-    const double t2 = t * t;
-    double p = -1.0 / 121645100408832000.0;  // -1/19!
-    p = p * t2 + 1.0 / 355687428096000.0;    // 1/17!
-    p = p * t2 - 1.0 / 1307674368000.0;      // -1/15!
-    p = p * t2 + 1.0 / 6227020800.0;         // 1/13!
-    p = p * t2 - 1.0 / 39916800.0;           // -1/11!
-    p = p * t2 + 1.0 / 362880.0;             // 1/9!
-    p = p * t2 - 1.0 / 5040.0;               // -1/7!
-    p = p * t2 + 1.0 / 120.0;                // 1/5!
-    p = p * t2 - 1.0 / 6.0;                  // -1/3!
-    return t + t * (t2 * p);
+// Horner's rule on t2, highest coefficient first: c[0] t2^(n-1) + ... + c[n-1].
+template <int n>
+double horner(const double (&c)[n], double t2) {
+    double p = c[0];
+    for (int k = 1; k < n; ++k) p = p * t2 + c[k];
+    return p;
 }
 
+// Taylor series on [0, pi/4]; the first omitted terms are far below an ulp there
+// (sin: t^21/21! < 2e-22; cos: t^22/22! < 2e-23).
+constexpr double sin_terms[9] = {-1.0 / 121645100408832000.0, 1.0 / 355687428096000.0, -1.0 / 1307674368000.0,
+                                 1.0 / 6227020800.0,          -1.0 / 39916800.0,      1.0 / 362880.0,
+                                 -1.0 / 5040.0,               1.0 / 120.0,            -1.0 / 6.0};  // -1/19! .. -1/3!
+constexpr double cos_terms[9] = {1.0 / 2432902008176640000.0, -1.0 / 6402373705728000.0, 1.0 / 20922789888000.0,
+                                 -1.0 / 87178291200.0,        1.0 / 479001600.0,         -1.0 / 3628800.0,
+                                 1.0 / 40320.0,               -1.0 / 720.0,              1.0 / 24.0};  // 1/20! .. 1/4!
+
+double sin_near_zero(double t) {
+    const double t2 = t * t;
+    return t + t * (t2 * horner(sin_terms, t2));
+}
+
+// 1 - t^2/2 + t^4 p(t^2), the small terms summed first.
 double cos_near_zero(double t) {
     const double t2 = t * t;
-    double p = 1.0 / 2432902008176640000.0;  // 1/20!
-    p = p * t2 - 1.0 / 6402373705728000.0;   // -1/18!
-    p = p * t2 + 1.0 / 20922789888000.0;     // 1/16!
-    p = p * t2 - 1.0 / 87178291200.0;        // -1/14!
-    p = p * t2 + 1.0 / 479001600.0;          // 1/12!
-    p = p * t2 - 1.0 / 3628800.0;            // -1/10!
-    p = p * t2 + 1.0 / 40320.0;              // 1/8!
-    p = p * t2 - 1.0 / 720.0;                // -1/6!
-    p = p * t2 + 1.0 / 24.0;                 // 1/4!
-    // 1 - t^2/2 + t^4 p(t^2), the small terms summed first.
-    return 1.0 + t2 * (t2 * p - 0.5);
+    return 1.0 + t2 * (t2 * horner(cos_terms, t2) - 0.5);
 }
 
 }  // namespace
