@@ -3,8 +3,11 @@
 # with the static libdrr this build makes with the project's flags: the bits of the C calls) and the
 # package's Python files beside it in ${CMAKE_BINARY_DIR}/python/drr, so that
 # PYTHONPATH=build/python /usr/bin/python3 -c 'import drr' works from the build folder.
-pybind11_add_module(drr_python MODULE NO_EXTRAS drr_module.cpp context.cpp register.cpp slabs.cpp values.cpp views.cpp)
-target_link_libraries(drr_python PRIVATE drr_session)
+pybind11_add_module(drr_python MODULE NO_EXTRAS drr_module.cpp context.cpp readers.cpp register.cpp slabs.cpp values.cpp views.cpp)
+# The readers (readers.cpp) are the tools' own (common/ct_input, common/scene), whose libraries are
+# then built position independent, to be linked into the module.
+target_link_libraries(drr_python PRIVATE drr_session drr_tool_common)
+set_target_properties(drr_tool_common drr_io drr_phantom drr_machine PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(drr_python_dir ${CMAKE_BINARY_DIR}/python/drr)
 set_target_properties(drr_python PROPERTIES OUTPUT_NAME _drr LIBRARY_OUTPUT_DIRECTORY ${drr_python_dir})
 file(GLOB drr_python_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/drr/*.py)

@@ -60,7 +60,7 @@ drr_view make_view(const py::object &source_mm, const py::object &detector_cente
 // A calibration curve from (hu, mu_per_mm) pairs (a list of pairs, an (n, 2) array); the library checks it.
 std::vector<drr_calibration_point> calibration_from(py::handle points);
 
-// The drr._types module (pure Python): DrrError, Pose, SearchSpace.
+// The drr._types module (pure Python): DrrError, FileError, Pose, SearchSpace.
 py::module_ types_module();
 
 // The contiguous bytes of a Python object that exports a buffer (bytes, bytearray, a NumPy array,
@@ -147,5 +147,6 @@ void bind_views(py::module_ &m);                                   // views.cpp
 py::class_<Context> bind_context(py::module_ &m);                  // context.cpp
 void bind_slabs(py::module_ &m, py::class_<Context> &context);     // slabs.cpp
 void bind_register(py::class_<Context> &context);                  // register.cpp
+void bind_readers(py::module_ &m, py::class_<Context> &context);   // readers.cpp
 
 }  // namespace drr::python

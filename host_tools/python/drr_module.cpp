@@ -116,4 +116,5 @@ PYBIND11_MODULE(_drr, m) {
     py::class_<Context> context = bind_context(m);
     bind_slabs(m, context);
     bind_register(context);
+    bind_readers(m, context);
 }

@@ -5,6 +5,8 @@ The C API (drr.h, the contract) through a thin binding, drr._drr: a Context owns
 aligned memory, borrows the CT's voxels as a NumPy array holds them and renders into NumPy arrays,
 with no copy and no per-pixel work in Python, so its images are bitwise those of the C calls.
 Every status other than DRR_OK raises DrrError (status, name, call), and the call changed nothing.
+The host tools' readers come with it: read_ct (MetaImage, DICOM series), Scene.load (scene files),
+whose CTs and contexts are the tools' own; a file they refuse raises FileError naming it.
 drr.h's constants are here with the DRR_ prefix dropped: drr.FEATURE_SIDDON, drr.ERR_THREAD, ...
 """
 from . import _drr
@@ -24,8 +26,10 @@ from ._drr import (
     version,
     view_from_gantry,
 )
+from ._drr import CT, read_calibration_curve
 from ._register import RegisterParams, RegisterResult
-from ._types import DrrError, Pose, SearchSpace, symmetric_search
+from ._scene import Scene, SlabSpec, phantom_ct, read_ct
+from ._types import DrrError, FileError, Pose, SearchSpace, symmetric_search
 
 globals().update({name: value for name, value in vars(_drr).items() if name.isupper()})
 

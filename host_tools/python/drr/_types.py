@@ -44,3 +44,19 @@ def symmetric_search(rotation_deg: float, translation_mm: float) -> SearchSpace:
     """Poses within +-rotation_deg about each axis and +-translation_mm along each."""
     r, t = float(rotation_deg), float(translation_mm)
     return SearchSpace((-r, -r, -r, -t, -t, -t), (r, r, r, t, t, t))
+
+
+class FileError(OSError):
+    """A file the readers (drr.read_ct, drr.Scene.load) cannot read, or whose content they refuse.
+
+    str(): the file and the problem, naming the key or tag at fault ("ct.mha: DimSize has 2
+    values, expected 3"); filename: the file or folder.
+    """
+
+    def __init__(self, message: str, filename: str = ""):
+        super().__init__(message)
+        self.filename = filename
+        self.message = message
+
+    def __str__(self) -> str:
+        return self.message
