@@ -148,5 +148,6 @@ py::class_<Context> bind_context(py::module_ &m);                  // context.cp
 void bind_slabs(py::module_ &m, py::class_<Context> &context);     // slabs.cpp
 void bind_register(py::class_<Context> &context);                  // register.cpp
 void bind_readers(py::module_ &m, py::class_<Context> &context);   // readers.cpp
+void bind_couch(py::module_ &m);                                   // couch.cpp
 
 }  // namespace drr::python

@@ -117,4 +117,5 @@ PYBIND11_MODULE(_drr, m) {
     bind_slabs(m, context);
     bind_register(context);
     bind_readers(m, context);
+    bind_couch(m);
 }

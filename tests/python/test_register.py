@@ -112,3 +112,25 @@ def test_without_registration_configured(scene):
     ctx.set_volume(hu, (2.5, 2.5, 2.5))
     with raises_status(drr.ERR_UNSUPPORTED, "drr_register"):
         ctx.register(radiographs)
+
+
+def test_couch_correction_undoes_the_pose():
+    # A pure shift is undone by the opposite table-top shift; a turn about the vertical by the
+    # opposite couch rotation (IEC: positive counter-clockwise seen from above, as rz).
+    shift = drr.couch_correction(drr.Pose(0, 0, 0, 2.5, -1.0, 4.0))
+    assert (shift.lateral_mm, shift.longitudinal_mm, shift.vertical_mm) == (-2.5, 1.0, -4.0)
+    assert (shift.rotation_deg, shift.pitch_deg, shift.roll_deg, shift.dof) == (0.0, 0.0, 0.0, 6)
+    turn = drr.couch_correction(drr.Pose(0, 0, 3.0, 0, 0, 0))
+    assert turn.rotation_deg == pytest.approx(-3.0, abs=1e-12) and turn.summary.startswith("couch: lat")
+    # A 4-DoF couch makes the same rotation and translations and leaves the pitch and roll a
+    # 6-DoF couch would make, as residuals.
+    six = drr.couch_correction(TRUTH)
+    four = drr.couch_correction(TRUTH, dof="4dof")
+    assert (four.dof, four.pitch_deg, four.roll_deg) == (4, 0.0, 0.0)
+    assert (four.rotation_deg, four.lateral_mm) == (six.rotation_deg, six.lateral_mm)
+    assert (four.residual_pitch_deg, four.residual_roll_deg) == pytest.approx((six.pitch_deg, six.roll_deg), abs=1e-12)
+    assert "cannot correct" in four.summary
+    with pytest.raises(ValueError, match="4dof or 6dof"):
+        drr.couch_correction(TRUTH, dof="5dof")
+    with pytest.raises(ValueError):
+        drr.couch_correction((0, 0, float("nan"), 0, 0, 0))

@@ -10,6 +10,7 @@ whose CTs and contexts are the tools' own; a file they refuse raises FileError n
 drr.h's constants are here with the DRR_ prefix dropped: drr.FEATURE_SIDDON, drr.ERR_THREAD, ...
 """
 from . import _drr
+from ._couch import CouchCorrection, couch_correction
 from ._context import Context, aligned_bytes
 from ._drr import (
     SlabAxis,

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: Apache-2.0
+// drr.couch_correction: the couch motion drr-register prints for a registered pose (common/
+// couch_correction: IEC 61217 table-top translations, couch rotation, pitch and roll).
+#include "binding.hpp"
+#include "common/couch_correction.hpp"
+
+namespace drr::python {
+
+void bind_couch(py::module_ &m) {
+    m.def(
+        "_couch_correction",
+        [](const py::object &found, const py::object &start, const std::string &dof, double patient_support_deg) {
+            const tools::CouchCorrection c =
+                tools::couch_correction(pose_from(found), pose_from(start), tools::couch_dof_from_name(dof), patient_support_deg);
+            py::dict fields;
+            fields["dof"] = tools::couch_dof_count(c.dof);
+            fields["patient_support_deg"] = c.patient_support_deg;
+            fields["lateral_mm"] = c.lateral_mm;
+            fields["longitudinal_mm"] = c.longitudinal_mm;
+            fields["vertical_mm"] = c.vertical_mm;
+            fields["rotation_deg"] = c.rotation_deg;
+            fields["pitch_deg"] = c.pitch_deg;
+            fields["roll_deg"] = c.roll_deg;
+            fields["residual_pitch_deg"] = c.residual_pitch_deg;
+            fields["residual_roll_deg"] = c.residual_roll_deg;
+            fields["summary"] = tools::couch_summary(c);
+            return fields;
+        },
+        py::arg("found"), py::arg("start"), py::arg("dof"), py::arg("patient_support_deg"),
+        "drr.couch_correction's fields (see there).");
+}
+
+}  // namespace drr::python
