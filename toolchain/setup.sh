@@ -17,7 +17,8 @@ packages=(
   libdcmtk-dev                                   # host_tools/: DICOM CT series, radiographs, RT Images
   dcmtk dicom3tools                              # tests/: dcmodify bends a file, dciodvfy validates RT Images
   python3-dev pybind11-dev python3-numpy         # host_tools/python: the Python package drr
-  python3-pytest python3-tifffile python3-pydicom # tests/python: pytest, drr-render's TIFFs read back, a CT series written by another tool
+  python3-pytest python3-tifffile                # tests/python: pytest, drr-render's TIFFs read back
+  python3-pydicom python3-matplotlib             # tests/python: a CT series another tool wrote; the example's figure
 )
 while (($# > 0)); do
   case "$1" in

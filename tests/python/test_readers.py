@@ -150,7 +150,6 @@ def write_ct_series(folder, hu_zyx, spacing, origin, patient_position, row=(1, 0
     """A CT series written attribute by attribute with pydicom: slice k at origin + k spacing[2]
     along row x column, stored as HU + 1024 with Rescale Intercept -1024, files named in the
     reverse order of their positions (the reader sorts by position)."""
-    pydicom = pytest.importorskip("pydicom")
     from pydicom.dataset import Dataset, FileMetaDataset
     from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian, generate_uid
 
