@@ -5,6 +5,9 @@
 # a static and as a shared library, and builds and runs the example controller
 # (firmware_api/examples/controller.c) against each, through find_package(drr) and through
 # pkg-config. The example checks that drr.h, the library and the package agree on the versions.
+# Then the Python package as a physicist installs it (cmake --install --component python, into a
+# staging prefix here instead of /usr/local), imported from there by Debian's python3 outside the
+# tree, running docs/examples/drr_in_python.py.
 # Usage: toolchain/package.sh [WORK_DIR]   (default build-package)
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -36,3 +39,14 @@ for kind in static shared; do
     $(pkg-config --libs drr) -Wl,-rpath,"$(pkg-config --variable=libdir drr)" -lm
   "$work/$kind/controller-pkg-config"
 done
+
+echo "== the Python package, cmake --install --component python"
+prefix=$work/python/prefix
+DRR_BUILD_TARGET=drr_python "$root/toolchain/build.sh" "$work/python/build" -DDRR_BUILD_TESTS=OFF \
+  -DCMAKE_INSTALL_PREFIX="$prefix"
+rm -rf "$prefix"
+cmake --install "$work/python/build" --component python >/dev/null
+site=$(find "$prefix" -type d -name dist-packages)
+(cd "$work" && PYTHONPATH=$site /usr/bin/python3 -c \
+  'import drr, sys; assert drr.__file__.startswith(sys.argv[1]), drr.__file__; print("drr", drr.__version__, "from", drr.__file__)' "$site")
+(cd "$work" && PYTHONPATH=$site /usr/bin/python3 "$root/docs/examples/drr_in_python.py" --size 96 --figure "$work/python/example.png")

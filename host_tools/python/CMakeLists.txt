@@ -18,7 +18,11 @@ endforeach()
 
 # Installed by CMake, not pip: pip's build isolation fetches setuptools from PyPI, which an offline
 # clinic machine cannot reach, and with one build system the module links the library built with
-# the flags that give the same bits as the controller's.
-set(DRR_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH "where cmake --install puts the package drr (default: Debian python's site-packages)")
-install(TARGETS drr_python LIBRARY DESTINATION ${DRR_PYTHON_INSTALL_DIR}/drr)
-install(FILES ${drr_python_files} DESTINATION ${DRR_PYTHON_INSTALL_DIR}/drr)
+# the flags that give the same bits as the controller's. Where: relative to CMAKE_INSTALL_PREFIX,
+# lib/python3.11/dist-packages, which for the default prefix /usr/local is the folder Debian's
+# python3 looks in for what is installed locally (site.getsitepackages()); /usr/lib/python3 is
+# dpkg's own. `cmake --install --component python` installs the package alone.
+set(DRR_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages" CACHE PATH
+    "where cmake --install puts the package drr (relative: under CMAKE_INSTALL_PREFIX)")
+install(TARGETS drr_python LIBRARY DESTINATION ${DRR_PYTHON_INSTALL_DIR}/drr COMPONENT python)
+install(FILES ${drr_python_files} DESTINATION ${DRR_PYTHON_INSTALL_DIR}/drr COMPONENT python)

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """Time of a DRR rendered from Python beside the C call's, on the default phantom.
 
-The default phantom (drr-phantom: the synthetic chest, 256^3 int16 HU at 2 mm) is rendered with
+The default phantom (the embedded synthetic chest, 256^3 int16 HU at 2 mm: drr.phantom_ct() here,
+drr-render without --ct there) is rendered with
 Siddon at 512^2 (SAD 1000, SID 1500, 400 mm detector, gantry 0, the README's pose): in rounds,
 drr-render --repeat N times the C call (drr_render through the tools' Session, median of N), then
 this process times Context.render N times into a given array and N times into new arrays (median
@@ -21,26 +22,6 @@ import tempfile
 import time
 
 import numpy as np
-
-
-def read_metaimage(path):
-    """An uncompressed int16 MetaImage as drr-phantom writes it: (voxels (nz, ny, nx), spacing,
-    origin, direction rows)."""
-    header, fields = 0, {}
-    with open(path, "rb") as f:
-        for line in f:
-            header += len(line)
-            key, _, value = line.decode().partition("=")
-            fields[key.strip()] = value.strip()
-            if key.strip() == "ElementDataFile":
-                break
-    if fields.get("CompressedData") == "True" or fields["ElementType"] != "MET_SHORT" or fields["ElementDataFile"] != "LOCAL":
-        sys.exit(f"{path}: an uncompressed MET_SHORT MetaImage with its data in the file is read here")
-    numbers = lambda key: [float(v) for v in fields[key].split()]
-    nx, ny, nz = (int(v) for v in fields["DimSize"].split())
-    columns = np.array(numbers("TransformMatrix")).reshape(3, 3)  # one voxel axis per three numbers
-    voxels = np.fromfile(path, dtype="<i2", offset=header).reshape(nz, ny, nx)
-    return voxels, numbers("ElementSpacing"), numbers("Offset"), columns.T.tolist()
 
 
 def median_ms(call, repeat):
@@ -67,14 +48,12 @@ def main():
     pixel = 400.0 / 512
     pose = drr.Pose(1.0, 0.0, -0.5, 2.0, 0.0, 1.5)
     with tempfile.TemporaryDirectory() as work:
-        ct_path, tiff_path = os.path.join(work, "torso.mha"), os.path.join(work, "c.tif")
-        subprocess.run([os.path.join(tools, "drr-phantom"), "-o", ct_path], check=True, capture_output=True)
-        voxels, spacing, origin, direction = read_metaimage(ct_path)
+        tiff_path = os.path.join(work, "c.tif")
         ctx = drr.Context(threads=o.threads, max_cols=cols, max_rows=rows, features=drr.FEATURE_SIDDON)
-        ctx.set_volume(voxels, spacing, origin, direction)
+        ctx.set_ct(drr.phantom_ct())  # the isocentre at the box centre, as drr-render's
         ctx.set_view(0, drr.view_from_gantry(1000.0, 1500.0, 0.0, cols, rows, pixel))
         out = np.empty((rows, cols), np.float32)
-        command = [os.path.join(tools, "drr-render"), "--ct", ct_path, "--size", f"{cols}x{rows}", "--pixel",
+        command = [os.path.join(tools, "drr-render"), "--size", f"{cols}x{rows}", "--pixel",
                    repr(pixel), "--pose", ",".join(map(repr, pose)), "--threads", str(o.threads), "--repeat",
                    str(o.repeat), "-o", tiff_path]
         c_ms, given_ms, new_ms = [], [], []
@@ -90,6 +69,8 @@ def main():
         except ImportError:
             same = "not compared (no tifffile)"
     c, given, new = (statistics.median(v) for v in (c_ms, given_ms, new_ms))
+    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "?")
+    print(f"{cpu}, {os.cpu_count()} cores")
     print(f"Siddon DRR {cols}x{rows} of the default phantom, {o.threads} threads, median of {o.repeat} renders, "
           f"{o.rounds} alternating rounds (per-round medians in brackets)")
     print(f"  C (drr-render --repeat):        {c:7.2f} ms  {[round(v, 2) for v in c_ms]}")
