@@ -3,7 +3,7 @@
 # with the static libdrr this build makes with the project's flags: the bits of the C calls) and the
 # package's Python files beside it in ${CMAKE_BINARY_DIR}/python/drr, so that
 # PYTHONPATH=build/python /usr/bin/python3 -c 'import drr' works from the build folder.
-pybind11_add_module(drr_python MODULE NO_EXTRAS drr_module.cpp context.cpp couch.cpp readers.cpp register.cpp slabs.cpp values.cpp views.cpp)
+pybind11_add_module(drr_python MODULE NO_EXTRAS drr_module.cpp context.cpp couch.cpp radiographs.cpp readers.cpp register.cpp slabs.cpp values.cpp views.cpp)
 # The readers (readers.cpp) are the tools' own (common/ct_input, common/scene), whose libraries are
 # then built position independent, to be linked into the module.
 target_link_libraries(drr_python PRIVATE drr_session drr_tool_common)

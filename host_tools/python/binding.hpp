@@ -18,8 +18,10 @@
 #include <utility>
 #include <vector>
 
+#include "common/scene.hpp"
 #include "common/session.hpp"
 #include "drr/drr.h"
+#include "io/file_error.hpp"
 
 namespace drr::python {
 
@@ -62,6 +64,31 @@ std::vector<drr_calibration_point> calibration_from(py::handle points);
 
 // The drr._types module (pure Python): DrrError, FileError, Pose, SearchSpace.
 py::module_ types_module();
+
+// Raises drr.FileError(message, filename): a file the readers cannot read, or one whose content
+// they refuse (the message names the file and the key or tag at fault).
+[[noreturn]] void raise_file_error(const std::string &message, const std::string &path);
+
+// Runs one of the tools' readers, its file errors raised as drr.FileError: io::FileError naming
+// its file, any other std::runtime_error (a scene file's bad key) naming `path`. Argument errors
+// (std::invalid_argument: an unknown setup name, a bad curve, a mismatched view) stay ValueError.
+template <typename Read>
+auto reading(const std::string &path, Read &&read) {
+    try {
+        return read();
+    } catch (const io::FileError &e) {
+        raise_file_error(e.what(), e.path());
+    } catch (const tools::DrrError &) {
+        throw;
+    } catch (const std::invalid_argument &) {
+        throw;
+    } catch (const std::runtime_error &e) {
+        raise_file_error(e.what(), path);
+    }
+}
+
+// A path given as str or os.PathLike, as a string.
+std::string path_text(const py::object &path);
 
 // The contiguous bytes of a Python object that exports a buffer (bytes, bytearray, a NumPy array,
 // numpy.memmap, mmap.mmap): no copy. While it lives the object is exported, so an mmap cannot be
@@ -149,5 +176,6 @@ void bind_slabs(py::module_ &m, py::class_<Context> &context);     // slabs.cpp
 void bind_register(py::class_<Context> &context);                  // register.cpp
 void bind_readers(py::module_ &m, py::class_<Context> &context);   // readers.cpp
 void bind_couch(py::module_ &m);                                   // couch.cpp
+void bind_radiographs(py::module_ &m, py::class_<tools::Scene> &scene);  // radiographs.cpp
 
 }  // namespace drr::python

@@ -28,6 +28,16 @@ void bind_couch(py::module_ &m) {
         },
         py::arg("found"), py::arg("start"), py::arg("dof"), py::arg("patient_support_deg"),
         "drr.couch_correction's fields (see there).");
+    m.def(
+        "couch_search_space",
+        [](const py::object &search, const py::object &start, const std::string &dof) {
+            return search_to_python(
+                tools::couch_search_space(search_from(search), pose_from(start), tools::couch_dof_from_name(dof)));
+        },
+        py::arg("search"), py::arg("start") = py::make_tuple(0, 0, 0, 0, 0, 0), py::arg("dof") = "6dof",
+        "The search space for a couch of dof \"4dof\" or \"6dof\", as drr-register --couch makes it: `search` as it "
+        "is for 6; for 4, rx and ry fixed at the start pose's (lo = hi), which a 4-DoF couch cannot correct, so "
+        "that the registration finds what it can. ValueError when the start lies outside `search`.");
 }
 
 }  // namespace drr::python

@@ -18,35 +18,6 @@ namespace {
 using tools::CtInput;
 using tools::Scene;
 
-// Raises drr.FileError(message, filename): a file the readers cannot read, or one whose content
-// they refuse (the message names the file and the key or tag at fault).
-[[noreturn]] void raise_file_error(const std::string &message, const std::string &path) {
-    const py::object error = types_module().attr("FileError");
-    const py::object raised = error(message, path);
-    PyErr_SetObject(error.ptr(), raised.ptr());
-    throw py::error_already_set();
-}
-
-// Runs a reader, its file errors raised as drr.FileError naming `path` (what the caller gave).
-// A scene file's own errors (a bad key) are std::runtime_error: FileError too. Argument errors
-// (std::invalid_argument: an unknown setup name, a bad curve) stay ValueError.
-template <typename Read>
-auto reading(const std::string &path, Read &&read) {
-    try {
-        return read();
-    } catch (const io::FileError &e) {
-        raise_file_error(e.what(), e.path());
-    } catch (const tools::DrrError &) {
-        throw;
-    } catch (const std::invalid_argument &) {
-        throw;
-    } catch (const std::runtime_error &e) {
-        raise_file_error(e.what(), path);
-    }
-}
-
-std::string path_text(const py::object &path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
-
 std::unique_ptr<CtInput> read_ct(const py::object &path, const std::string &units, const std::string &patient_setup,
                                  const py::object &calibration, double mu_water_per_mm, double air_threshold_hu) {
     tools::CtRequest request;
@@ -181,8 +152,8 @@ py::dict output_fields(const Scene &scene, std::size_t k) {
     return fields;
 }
 
-void bind_scene(py::module_ &m) {
-    py::class_<Scene>(m, "Scene", "A scene file as the host tools read it (common/scene.hpp; docs/tools.md, \"Scene files\").")
+py::class_<Scene> bind_scene(py::module_ &m) {
+    return py::class_<Scene>(m, "Scene", "A scene file as the host tools read it (common/scene.hpp; docs/tools.md, \"Scene files\").")
         .def(py::init([](const py::object &path) {
                  if (path.is_none()) return tools::default_scene();
                  const std::string file = path_text(path);
@@ -262,9 +233,19 @@ void bind_scene(py::module_ &m) {
 
 }  // namespace
 
+[[noreturn]] void raise_file_error(const std::string &message, const std::string &path) {
+    const py::object error = types_module().attr("FileError");
+    const py::object raised = error(message, path);
+    PyErr_SetObject(error.ptr(), raised.ptr());
+    throw py::error_already_set();
+}
+
+std::string path_text(const py::object &path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+
 void bind_readers(py::module_ &m, py::class_<Context> &context) {
     bind_ct(m, context);
-    bind_scene(m);
+    py::class_<Scene> scene = bind_scene(m);
+    bind_radiographs(m, scene);
     m.def(
         "read_calibration_curve",
         [](const py::object &path) {

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-"""What the Python tests share: small CTs made here, written as MetaImage for the host tools, and
-drr-render run on them, so that an image of the module is compared with the C tool's."""
+"""What the Python tests share: small CTs made here, written as MetaImage or (by pydicom) as a DICOM
+series for the host tools, and drr-render run on them, so that an image of the module is compared
+with the C tool's."""
 import contextlib
 import itertools
 import os
@@ -43,6 +44,41 @@ def write_metaimage(path, voxels_zyx, spacing, origin, direction=None):
         f.write(np.ascontiguousarray(voxels_zyx).astype(voxels_zyx.dtype.newbyteorder("<")).tobytes())
 
 
+def write_ct_series(folder, hu_zyx, spacing, origin, patient_position, row=(1, 0, 0), column=(0, 1, 0)):
+    """A CT series written attribute by attribute with pydicom: slice k at origin + k spacing[2]
+    along row x column, stored as HU + 1024 with Rescale Intercept -1024, files named in the
+    reverse order of their positions (the reader sorts by position)."""
+    from pydicom.dataset import Dataset, FileMetaDataset
+    from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian, generate_uid
+
+    folder.mkdir()
+    study, series, frame = generate_uid(), generate_uid(), generate_uid()
+    normal = np.cross(row, column)
+    nz, ny, nx = hu_zyx.shape
+    for k in range(nz):
+        meta = FileMetaDataset()
+        meta.MediaStorageSOPClassUID = CTImageStorage
+        meta.MediaStorageSOPInstanceUID = generate_uid()
+        meta.TransferSyntaxUID = ExplicitVRLittleEndian
+        ds = Dataset()
+        ds.file_meta = meta
+        ds.is_little_endian, ds.is_implicit_VR = True, False
+        ds.SOPClassUID, ds.SOPInstanceUID = CTImageStorage, meta.MediaStorageSOPInstanceUID
+        ds.Modality, ds.PatientName, ds.PatientID, ds.PatientPosition = "CT", "Test^Series", "T1", patient_position
+        ds.StudyInstanceUID, ds.SeriesInstanceUID, ds.FrameOfReferenceUID = study, series, frame
+        ds.InstanceNumber = k + 1
+        ds.ImagePositionPatient = [repr(float(v)) for v in np.array(origin) + k * spacing[2] * normal]
+        ds.ImageOrientationPatient = [float(v) for v in (*row, *column)]
+        ds.PixelSpacing = [spacing[1], spacing[0]]  # between rows (along j), between columns (along i)
+        ds.SliceThickness = spacing[2]
+        ds.Rows, ds.Columns = ny, nx
+        ds.SamplesPerPixel, ds.PhotometricInterpretation = 1, "MONOCHROME2"
+        ds.BitsAllocated, ds.BitsStored, ds.HighBit, ds.PixelRepresentation = 16, 16, 15, 0
+        ds.RescaleIntercept, ds.RescaleSlope = -1024, 1
+        ds.PixelData = (hu_zyx[k].astype(np.int32) + 1024).astype("<u2").tobytes()
+        ds.save_as(str(folder / f"CT{nz - k:03d}.dcm"), write_like_original=False)
+
+
 @contextlib.contextmanager
 def raises_status(status, call):
     """Expects DrrError with `status`, named as drr_status_string names it, from the C function `call`."""
@@ -60,7 +96,7 @@ def numbers_text(values):
 @pytest.fixture
 def drr_render(tmp_path):
     """Runs drr-render (DRR_RENDER_EXE, which ctest sets) with the options given and returns the
-    image it wrote, float32 (rows, cols)."""
+    image it wrote, float32 (rows, cols), or with out= the file it wrote there."""
     exe = os.environ.get("DRR_RENDER_EXE")
     if not exe:
         pytest.skip("DRR_RENDER_EXE is not set (ctest sets it to the build's drr-render)")
@@ -68,10 +104,11 @@ def drr_render(tmp_path):
 
     runs = itertools.count()
 
-    def run(*options):
-        out = tmp_path / f"drr-render-{next(runs)}.tif"
-        subprocess.run([exe, *map(str, options), "-o", str(out)], check=True, capture_output=True, text=True)
-        return tifffile.imread(out)
+    def run(*options, out=None):
+        """out: where drr-render writes (a .dcm: an RT Image), returned as it is; None: a TIFF read back."""
+        path = tmp_path / f"drr-render-{next(runs)}.tif" if out is None else out
+        subprocess.run([exe, *map(str, options), "-o", str(path)], check=True, capture_output=True, text=True)
+        return tifffile.imread(path) if out is None else path
 
     return run
 

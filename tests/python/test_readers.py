@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import drr
-from conftest import numbers_text, raises_status, textured_hu, write_metaimage
+from conftest import numbers_text, raises_status, textured_hu, write_ct_series, write_metaimage
 
 SHAPE_ZYX = (12, 18, 22)
 SPACING = (2.0, 1.5, 2.5)  # along i, j, k
@@ -144,41 +144,6 @@ def test_metaimage_and_scene_bitwise_drr_render(tmp_path, drr_render):
             theirs = drr_render("--scene", tmp_path / "scene.json", "--view", view, "--pose", numbers_text(POSE),
                                 "--method", name)
             assert mine.max() > 0.3 and mine.tobytes() == theirs.tobytes(), (view, name)
-
-
-def write_ct_series(folder, hu_zyx, spacing, origin, patient_position, row=(1, 0, 0), column=(0, 1, 0)):
-    """A CT series written attribute by attribute with pydicom: slice k at origin + k spacing[2]
-    along row x column, stored as HU + 1024 with Rescale Intercept -1024, files named in the
-    reverse order of their positions (the reader sorts by position)."""
-    from pydicom.dataset import Dataset, FileMetaDataset
-    from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian, generate_uid
-
-    folder.mkdir()
-    study, series, frame = generate_uid(), generate_uid(), generate_uid()
-    normal = np.cross(row, column)
-    nz, ny, nx = hu_zyx.shape
-    for k in range(nz):
-        meta = FileMetaDataset()
-        meta.MediaStorageSOPClassUID = CTImageStorage
-        meta.MediaStorageSOPInstanceUID = generate_uid()
-        meta.TransferSyntaxUID = ExplicitVRLittleEndian
-        ds = Dataset()
-        ds.file_meta = meta
-        ds.is_little_endian, ds.is_implicit_VR = True, False
-        ds.SOPClassUID, ds.SOPInstanceUID = CTImageStorage, meta.MediaStorageSOPInstanceUID
-        ds.Modality, ds.PatientName, ds.PatientID, ds.PatientPosition = "CT", "Test^Series", "T1", patient_position
-        ds.StudyInstanceUID, ds.SeriesInstanceUID, ds.FrameOfReferenceUID = study, series, frame
-        ds.InstanceNumber = k + 1
-        ds.ImagePositionPatient = [repr(float(v)) for v in np.array(origin) + k * spacing[2] * normal]
-        ds.ImageOrientationPatient = [float(v) for v in (*row, *column)]
-        ds.PixelSpacing = [spacing[1], spacing[0]]  # between rows (along j), between columns (along i)
-        ds.SliceThickness = spacing[2]
-        ds.Rows, ds.Columns = ny, nx
-        ds.SamplesPerPixel, ds.PhotometricInterpretation = 1, "MONOCHROME2"
-        ds.BitsAllocated, ds.BitsStored, ds.HighBit, ds.PixelRepresentation = 16, 16, 15, 0
-        ds.RescaleIntercept, ds.RescaleSlope = -1024, 1
-        ds.PixelData = (hu_zyx[k].astype(np.int32) + 1024).astype("<u2").tobytes()
-        ds.save_as(str(folder / f"CT{nz - k:03d}.dcm"), write_like_original=False)
 
 
 def test_dicom_series_from_pydicom_bitwise_drr_render(tmp_path, drr_render):

@@ -132,5 +132,12 @@ def test_couch_correction_undoes_the_pose():
     assert "cannot correct" in four.summary
     with pytest.raises(ValueError, match="4dof or 6dof"):
         drr.couch_correction(TRUTH, dof="5dof")
+    # A 4-DoF couch's search holds rx and ry at the start's; the rest keep the scene's bounds.
+    search = drr.symmetric_search(5, 10)
+    assert drr.couch_search_space(search, dof="6dof") == search
+    four_dof = drr.couch_search_space(search, (1.0, -2.0, 0, 0, 0, 0), "4dof")
+    assert four_dof.lo == (1.0, -2.0, -5.0, -10.0, -10.0, -10.0) and four_dof.hi == (1.0, -2.0, 5.0, 10.0, 10.0, 10.0)
+    with pytest.raises(ValueError, match="rx_deg"):
+        drr.couch_search_space(search, (7.0, 0, 0, 0, 0, 0), "4dof")
     with pytest.raises(ValueError):
         drr.couch_correction((0, 0, float("nan"), 0, 0, 0))

@@ -5,7 +5,8 @@ The C API (drr.h, the contract) through a thin binding, drr._drr: a Context owns
 aligned memory, borrows the CT's voxels as a NumPy array holds them and renders into NumPy arrays,
 with no copy and no per-pixel work in Python, so its images are bitwise those of the C calls.
 Every status other than DRR_OK raises DrrError (status, name, call), and the call changed nothing.
-The host tools' readers come with it: read_ct (MetaImage, DICOM series), Scene.load (scene files),
+The host tools' readers come with it: read_ct (MetaImage, DICOM series), read_radiograph (DICOM
+RT Image, DX, CR; TIFF), Scene.load (scene files),
 whose CTs and contexts are the tools' own; a file they refuse raises FileError naming it.
 drr.h's constants are here with the DRR_ prefix dropped: drr.FEATURE_SIDDON, drr.ERR_THREAD, ...
 """
@@ -18,6 +19,7 @@ from ._drr import (
     View,
     calibrated_mu,
     compiled_features,
+    couch_search_space,
     release_thread,
     slab_checksum,
     slab_encode_values,
@@ -27,9 +29,9 @@ from ._drr import (
     version,
     view_from_gantry,
 )
-from ._drr import CT, read_calibration_curve
+from ._drr import CT, Radiograph, read_calibration_curve
 from ._register import RegisterParams, RegisterResult
-from ._scene import Scene, SlabSpec, phantom_ct, read_ct
+from ._scene import Scene, SlabSpec, phantom_ct, read_ct, read_radiograph
 from ._types import DrrError, FileError, Pose, SearchSpace, symmetric_search
 
 globals().update({name: value for name, value in vars(_drr).items() if name.isupper()})

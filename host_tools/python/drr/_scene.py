@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-"""drr.read_ct and drr.Scene: the host tools' readers (drr._drr.CT, drr._drr.Scene), with a context
-made from a scene as drr-render and drr-register make theirs."""
+"""drr.read_ct, drr.read_radiograph and drr.Scene: the host tools' readers (drr._drr.CT,
+drr._drr.Radiograph, drr._drr.Scene), with a context made from a scene as drr-render and
+drr-register make theirs."""
 import dataclasses
 import os
 from typing import Optional, Union
@@ -39,6 +40,22 @@ def read_ct(
 def phantom_ct() -> _drr.CT:
     """The embedded default phantom the tools use without a CT: a chest of 256^3 voxels of 2 mm, int16 HU."""
     return _drr.CT(None)
+
+
+def read_radiograph(path: PathLike, kind: str = "auto", scene_view: Optional[_drr.View] = None) -> _drr.Radiograph:
+    """Reads a radiograph as drr-register does: a DICOM RT Image, DX or CR file (the Modality LUT
+    applied, then turned by its Pixel Intensity Relationship and Sign, or its Photometric
+    Interpretation, so that more attenuation is larger), or a TIFF of line integrals.
+
+    kind: "auto" (the file says what its pixels hold), "line-integral" or "intensity" (-log taken).
+    scene_view: the view a scene has for it, which supplies what the file lacks (a DX or CR
+        file's direction always; an RT Image's missing angles or distances), each named in
+        Radiograph.from_scene. Without it a file that needs it gives view None and says why
+        (Radiograph.view_problem). Scene.read_radiographs also checks the file's view against
+        the scene's.
+    Raises drr.FileError naming the file and the attribute at fault (docs/tools.md, DICOM).
+    """
+    return _drr.Radiograph(path, kind, scene_view)
 
 
 @dataclasses.dataclass(frozen=True)
