@@ -517,6 +517,8 @@ std::string in_scene_folder(const Scene &scene, std::string path) {
 
 std::string scene_ct_path(const Scene &scene) { return in_scene_folder(scene, scene.ct_file); }
 
+std::string scene_calibration_path(const Scene &scene) { return in_scene_folder(scene, scene.calibration_file); }
+
 std::string scene_radiograph_path(const Scene &scene, std::size_t k) {
     return k < scene.radiographs.size() ? in_scene_folder(scene, scene.radiographs[k]) : std::string();
 }
@@ -530,7 +532,7 @@ CtInput load_scene_ct(const Scene &scene) {
     request.patient_setup = scene.patient_setup;
     request.calibration = scene.calibration_file.empty()
                               ? scene.calibration
-                              : read_calibration_curve(in_scene_folder(scene, scene.calibration_file));
+                              : read_calibration_curve(scene_calibration_path(scene));
     return load_ct(request);
 }
 

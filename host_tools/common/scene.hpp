@@ -89,6 +89,9 @@ void set_scene_views(Session &session, const Scene &scene);
 // The scene's CT file or series folder, relative to the scene's folder; "" for the default phantom.
 std::string scene_ct_path(const Scene &scene);
 
+// The scene's calibration curve CSV file, relative to the scene's folder; "" when it has none (or gives its points).
+std::string scene_calibration_path(const Scene &scene);
+
 // View k's radiograph file ("radiograph" in the scene), relative to the scene's folder; "" when none.
 std::string scene_radiograph_path(const Scene &scene, std::size_t k);
 

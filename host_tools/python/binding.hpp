@@ -28,6 +28,10 @@ namespace drr::python {
 namespace py = pybind11;
 using tools::check;
 
+// "(rows, cols)": a shape for messages; "an array of float64", "a list": what a value is.
+std::string shape_text(const std::vector<py::ssize_t> &shape);
+std::string what_it_is(py::handle value);
+
 // N numbers from a sequence of N (a tuple, a list, a NumPy array); ValueError naming `what` otherwise.
 template <std::size_t N>
 std::array<double, N> numbers(py::handle value, const char *what) {
@@ -35,7 +39,12 @@ std::array<double, N> numbers(py::handle value, const char *what) {
         throw py::value_error(std::string(what) + ": " + std::to_string(N) + " numbers");
     const py::sequence items = py::reinterpret_borrow<py::sequence>(value);
     std::array<double, N> out{};
-    for (std::size_t k = 0; k < N; ++k) out[k] = items[k].cast<double>();
+    for (std::size_t k = 0; k < N; ++k) {
+        const py::object item = items[k];
+        if (!py::isinstance<py::float_>(item) && !py::isinstance<py::int_>(item) && !PyNumber_Check(item.ptr()))
+            throw py::type_error(std::string(what) + ": " + std::to_string(N) + " numbers, not " + what_it_is(item));
+        out[k] = item.cast<double>();
+    }
     return out;
 }
 
@@ -69,12 +78,15 @@ py::module_ types_module();
 // they refuse (the message names the file and the key or tag at fault).
 [[noreturn]] void raise_file_error(const std::string &message, const std::string &path);
 
-// Runs one of the tools' readers, its file errors raised as drr.FileError: io::FileError naming
-// its file, any other std::runtime_error (a scene file's bad key) naming `path`. Argument errors
+// Runs one of the tools' readers without the GIL (a DICOM series takes a while; other Python
+// threads run meanwhile), its file errors raised as drr.FileError: io::FileError naming its file,
+// any other std::runtime_error (a scene file's bad key) naming `path`. Argument errors
 // (std::invalid_argument: an unknown setup name, a bad curve, a mismatched view) stay ValueError.
+// `read` must not touch Python objects. The GIL is taken back before an error is raised.
 template <typename Read>
 auto reading(const std::string &path, Read &&read) {
     try {
+        py::gil_scoped_release unlocked;
         return read();
     } catch (const io::FileError &e) {
         raise_file_error(e.what(), e.path());
@@ -106,9 +118,6 @@ private:
     Py_buffer view_{};
 };
 
-// "(rows, cols)": a shape for messages; "an array of float64", "a list": what a value is.
-std::string shape_text(const std::vector<py::ssize_t> &shape);
-std::string what_it_is(py::handle value);
 
 // `value` as a NumPy array the library reads (or, `writable`, writes) as Ts: of that dtype in the
 // native byte order, C-contiguous, aligned for T and, unless `shape` is null, of that shape. The

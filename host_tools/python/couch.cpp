@@ -9,9 +9,17 @@ namespace drr::python {
 void bind_couch(py::module_ &m) {
     m.def(
         "_couch_correction",
-        [](const py::object &found, const py::object &start, const std::string &dof, double patient_support_deg) {
-            const tools::CouchCorrection c =
-                tools::couch_correction(pose_from(found), pose_from(start), tools::couch_dof_from_name(dof), patient_support_deg);
+        [](const py::object &found, const py::object &start, const std::string &dof, double patient_support_deg,
+           const py::object &residual_from) {
+            const tools::CouchDof couch = tools::couch_dof_from_name(dof);
+            tools::CouchCorrection c = tools::couch_correction(pose_from(found), pose_from(start), couch, patient_support_deg);
+            if (!residual_from.is_none() && couch == tools::CouchDof::four) {
+                // As drr-register: the pitch and roll left are those of the free search's pose.
+                const tools::CouchCorrection free =
+                    tools::couch_correction(pose_from(residual_from), pose_from(start), couch, patient_support_deg);
+                c.residual_pitch_deg = free.residual_pitch_deg;
+                c.residual_roll_deg = free.residual_roll_deg;
+            }
             py::dict fields;
             fields["dof"] = tools::couch_dof_count(c.dof);
             fields["patient_support_deg"] = c.patient_support_deg;
@@ -26,7 +34,7 @@ void bind_couch(py::module_ &m) {
             fields["summary"] = tools::couch_summary(c);
             return fields;
         },
-        py::arg("found"), py::arg("start"), py::arg("dof"), py::arg("patient_support_deg"),
+        py::arg("found"), py::arg("start"), py::arg("dof"), py::arg("patient_support_deg"), py::arg("residual_from"),
         "drr.couch_correction's fields (see there).");
     m.def(
         "couch_search_space",

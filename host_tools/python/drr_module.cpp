@@ -94,6 +94,9 @@ PYBIND11_MODULE(_drr, m) {
             if (raised) std::rethrow_exception(raised);
         } catch (const drr::tools::DrrError &e) {
             raise_drr_error(e.status(), e.call());
+        } catch (const py::cast_error &e) {
+            // An argument of the wrong type that no check named first: TypeError, not pybind11's RuntimeError.
+            PyErr_SetString(PyExc_TypeError, e.what());
         }
     });
     bind_constants(m);

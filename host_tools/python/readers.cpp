@@ -18,6 +18,16 @@ namespace {
 using tools::CtInput;
 using tools::Scene;
 
+// A calibration curve's CSV file: a curve it holds that the library would refuse (HU not
+// increasing, say) is the file's content refused, drr.FileError naming it, as in a scene file.
+std::vector<drr_calibration_point> read_curve_file(const std::string &csv) {
+    try {
+        return reading(csv, [&] { return tools::read_calibration_curve(csv); });
+    } catch (const std::invalid_argument &e) {
+        raise_file_error(e.what(), csv);
+    }
+}
+
 std::unique_ptr<CtInput> read_ct(const py::object &path, const std::string &units, const std::string &patient_setup,
                                  const py::object &calibration, double mu_water_per_mm, double air_threshold_hu) {
     tools::CtRequest request;
@@ -29,7 +39,7 @@ std::unique_ptr<CtInput> read_ct(const py::object &path, const std::string &unit
     request.air_threshold_hu = air_threshold_hu;
     if (py::isinstance<py::str>(calibration) || py::hasattr(calibration, "__fspath__")) {
         const std::string csv = path_text(calibration);
-        request.calibration = reading(csv, [&] { return tools::read_calibration_curve(csv); });
+        request.calibration = read_curve_file(csv);
     } else if (!calibration.is_none()) {
         request.calibration = calibration_from(calibration);
     }
@@ -107,13 +117,17 @@ void bind_ct(py::module_ &m, py::class_<Context> &context) {
             },
             py::arg("index"), "The CT-frame point at fractional voxel index (i, j, k).")
         .def("__repr__", [](const CtInput &ct) {
-            return "<drr.CT " + std::to_string(ct.voxels.dims[0]) + "x" + std::to_string(ct.voxels.dims[1]) + "x" +
-                   std::to_string(ct.voxels.dims[2]) + " " + ct.description + ">";
+            return "<drr.CT shape (nz, ny, nx) = (" + std::to_string(ct.voxels.dims[2]) + ", " +
+                   std::to_string(ct.voxels.dims[1]) + ", " + std::to_string(ct.voxels.dims[0]) + "), " +
+                   (ct.voxels.kind == ct::VoxelKind::i16 ? "int16 HU" : "float32 mu") + ", setup " +
+                   tools::patient_setup_name(ct.setup) + ": " + ct.description + ">";
         });
 
     context.def(
         "set_ct",
         [](Context &c, const py::object &ct_object, const py::object &isocenter_ct_mm) {
+            if (!py::isinstance<CtInput>(ct_object))
+                throw py::type_error("ct: a drr.CT (drr.read_ct, drr.phantom_ct, Scene.read_ct), not " + what_it_is(ct_object));
             const CtInput &ct = ct_object.cast<const CtInput &>();
             const std::array<double, 3> iso =
                 isocenter_ct_mm.is_none() ? ct.in_ct_frame(ct.voxels.centre_mm()) : numbers<3>(isocenter_ct_mm, "isocenter_ct_mm");
@@ -126,6 +140,21 @@ void bind_ct(py::module_ &m, py::class_<Context> &context) {
         py::arg("ct"), py::arg("isocenter_ct_mm") = py::none(),
         "Sets a drr.CT as the tools set it (drr_set_volume with its voxels, grid and curve; no copy, the CT kept "
         "alive). isocenter_ct_mm: in the CT frame (CT.in_ct_frame turns a file point), None = CT.center_mm.");
+}
+
+// `view` as an index of the scene's views; IndexError naming how many it has otherwise.
+std::size_t scene_view_index(const Scene &s, py::ssize_t view) {
+    if (view < 0 || std::size_t(view) >= s.views.size())
+        throw py::index_error("view " + std::to_string(view) + ": the scene has " + std::to_string(s.views.size()) + " view(s)");
+    return std::size_t(view);
+}
+
+// A METHOD_* the tools know; ValueError otherwise (drr-register would take anything else for light fields).
+int32_t checked_method(const py::object &method) {
+    const int32_t m = method.cast<int32_t>();
+    if (m != DRR_METHOD_SIDDON && m != DRR_METHOD_TRILINEAR && m != DRR_METHOD_LIGHTFIELD)
+        throw py::value_error("register_method: METHOD_SIDDON, METHOD_TRILINEAR or METHOD_LIGHTFIELD, not " + std::to_string(m));
+    return m;
 }
 
 py::tuple slab_fields(const tools::SlabSpec &s) {
@@ -165,7 +194,16 @@ py::class_<Scene> bind_scene(py::module_ &m) {
         .def_property_readonly("ct_path", [](const Scene &s) { return tools::scene_ct_path(s); },
                                "its CT file or series folder; \"\": the embedded default phantom")
         .def_property_readonly("units", [](const Scene &s) { return s.units == tools::Units::hu ? "hu" : "mu"; })
-        .def_property_readonly("patient_setup", [](const Scene &s) { return s.patient_setup; })
+        .def_property_readonly("patient_setup", [](const Scene &s) { return s.patient_setup; },
+                               "HFS, FFS, HFP, FFP, or \"\" (a series' own; the room's axes for a MetaImage file)")
+        .def_property_readonly("mu_water_per_mm", [](const Scene &s) { return s.mu_water_per_mm; }, "0: the library default")
+        .def_property_readonly("air_threshold_hu", [](const Scene &s) { return s.air_threshold_hu; }, "0: the library default")
+        .def_property_readonly("calibration",
+                               [](const Scene &s) -> py::object {
+                                   if (!s.calibration_file.empty()) return py::str(tools::scene_calibration_path(s));
+                                   return curve_of(s.calibration);
+                               },
+                               "its HU-to-mu curve: the CSV file's path, the (n, 2) points given in the scene, or None")
         .def_property_readonly("isocenter_file_mm",
                                [](const Scene &s) -> py::object {
                                    return s.has_isocenter ? py::object(triple(s.isocenter_ct_mm.data())) : py::none();
@@ -193,7 +231,9 @@ py::class_<Scene> bind_scene(py::module_ &m) {
         .def_property_readonly("threads", [](const Scene &s) { return s.threads; })
         .def_property_readonly("trilinear_step_mm", [](const Scene &s) { return s.trilinear_step_mm; })
         .def_property_readonly("_slab", [](const Scene &s) { return slab_fields(s.slab); })
-        .def("output", &output_fields, py::arg("view"),
+        .def("output",
+             [](const Scene &s, py::ssize_t view) { return output_fields(s, scene_view_index(s, view)); },
+             py::arg("view"),
              "View `view`'s output as Context.set_view_output's keyword arguments (the line integral when it has none).")
         .def(
             "read_ct",
@@ -208,7 +248,7 @@ py::class_<Scene> bind_scene(py::module_ &m) {
             [](const Scene &s, uint64_t slab_bytes, const py::object &register_method) {
                 const drr_config c = register_method.is_none()
                                          ? tools::scene_config(s, slab_bytes)
-                                         : tools::register_config(s, register_method.cast<int32_t>(), slab_bytes);
+                                         : tools::register_config(s, checked_method(register_method), slab_bytes);
                 py::dict kwargs;
                 kwargs["threads"] = c.threads;
                 kwargs["views"] = c.max_views;
@@ -226,9 +266,16 @@ py::class_<Scene> bind_scene(py::module_ &m) {
             "keyword arguments; slab_bytes: per view, when it loads its slabs into the context. register_method: "
             "METHOD_*: drr-register's instead, for registering with that method (its feature and FEATURE_REGISTRATION, "
             "histogram bins for mutual information).")
-        .def("slab_path", [](const Scene &s, int view) { return tools::scene_slab_path(s, view); }, py::arg("view"),
+        .def("slab_path",
+             [](const Scene &s, py::ssize_t view) { return tools::scene_slab_path(s, int(scene_view_index(s, view))); },
+             py::arg("view"),
              "Where drr-slab writes view `view`'s slab.")
-        .def("json", &tools::scene_json, "The scene as a scene file holds it.");
+        .def("json", &tools::scene_json, "The scene as a scene file holds it.")
+        .def("__repr__", [](const Scene &s) {
+            const std::string ct = tools::scene_ct_path(s);
+            return "<drr.Scene " + std::to_string(s.views.size()) + " view(s), CT " + (ct.empty() ? "the embedded phantom" : ct) +
+                   (s.directory.empty() ? std::string() : ", from " + s.directory) + ">";
+        });
 }
 
 }  // namespace
@@ -250,7 +297,7 @@ void bind_readers(py::module_ &m, py::class_<Context> &context) {
         "read_calibration_curve",
         [](const py::object &path) {
             const std::string csv = path_text(path);
-            return curve_of(reading(csv, [&] { return tools::read_calibration_curve(csv); }));
+            return curve_of(read_curve_file(csv));
         },
         py::arg("path"), "A HU-to-mu curve from a CSV file (docs/tools.md), checked: an (n, 2) array of (hu, mu_per_mm).");
 }

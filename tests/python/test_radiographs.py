@@ -87,7 +87,12 @@ def test_files_pydicom_wrote_read_in_the_attenuation_sense(setup, kind):
         # A DX or CR file states no direction: alone it gives no view and says which attribute is
         # missing; with the scene's view, the direction comes from it and is named.
         assert alone.kind == kind[:2].upper() and alone.view is None and alone.view_problem
-        assert any("direction" in line or "scene" in line for line in with_scene.from_scene), with_scene.from_scene
+        assert with_scene.from_scene[0].startswith("the beam direction and detector axes"), with_scene.from_scene
+        assert "states no room geometry" in alone.view_problem
+        # The distances and pixel spacing are the file's own: a scene view of other distances
+        # and pitch gives the same view (the direction alone is the scene's).
+        other = drr.view_from_gantry(900.0, 1300.0, 90.0, N, N, 1.0)
+        assert_same_view(drr.read_radiograph(path, scene_view=other).view, scene.views[1])
 
 
 def test_a_scenes_radiographs_are_checked_and_registered(setup, drr_render):
@@ -114,7 +119,17 @@ def test_a_scenes_radiographs_are_checked_and_registered(setup, drr_render):
         turned.read_radiographs()
     from_files = turned.read_radiographs(views_from_files=True)
     assert_same_view(from_files[1].view, scene.views[1])
+    assert_same_view(from_files[1].file_view, scene.views[1])
     assert turned.views[1].source_mm != scene.views[1].source_mm  # the Scene itself is left as read
+    # The context made with the files' views registers as the one made with the right scene.
+    fixed = turned.context(register_method=drr.METHOD_SIDDON, views=[r.view for r in from_files])
+    again = fixed.register([r.pixels for r in from_files], measure=drr.MEASURE_GRADIENT_CORRELATION)
+    assert again.pose == result.pose
+    # Checked, the scene's view is the one to register with; the file's stays readable.
+    checked = with_files.read_radiographs([work / "v0.dcm"])
+    assert_same_view(checked[0].view, scene.views[0])
+    assert_same_view(checked[0].file_view, scene.views[0])
+    assert len(with_files.read_radiographs(str(work / "v0.dcm"))) == 2  # one path, then the scene's second
 
 
 def test_radiograph_refusals(setup, tmp_path):
@@ -126,6 +141,8 @@ def test_radiograph_refusals(setup, tmp_path):
     assert refused.value.filename == str(not_an_image)
     with pytest.raises(ValueError, match="auto"):
         drr.read_radiograph(not_an_image, kind="counts")
+    with pytest.raises(TypeError, match="drr.View"):
+        drr.read_radiograph(not_an_image, scene_view="AP")
     # A TIFF of another size than the scene's view.
     tifffile.imwrite(tmp_path / "small.tif", np.zeros((8, 8), np.float32))
     with pytest.raises(ValueError, match="8x8 pixels"):

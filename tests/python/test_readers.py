@@ -4,6 +4,7 @@ series by pydicom, another tool than ours) read into the CT the tools read, scen
 context the tools make, and the DRRs of both bitwise those of drr-render."""
 import gc
 import json
+import pickle
 import weakref
 
 import numpy as np
@@ -88,6 +89,21 @@ def test_set_ct_is_set_volume_with_the_cts_fields(tmp_path):
     assert images[0].max() > 0.3 and images[0].tobytes() == images[1].tobytes()
 
 
+def test_mu_water_and_air_threshold_reach_the_library(tmp_path, drr_render):
+    path, _ = ct_file(tmp_path)
+    ct = drr.read_ct(path, mu_water_per_mm=0.025, air_threshold_hu=-900.0)
+    assert (ct.mu_water_per_mm, ct.air_threshold_hu) == (0.025, -900.0)
+    ctx = drr.Context(threads=2, max_cols=COLS, max_rows=ROWS, features=drr.FEATURE_SIDDON)
+    ctx.set_view(0, drr.view_from_gantry(1000.0, 1500.0, 30.0, COLS, ROWS, PIXEL))
+    ctx.set_ct(drr.read_ct(path))
+    default = ctx.render(0, POSE)
+    ctx.set_ct(ct)
+    mine = ctx.render(0, POSE)
+    theirs = drr_render("--ct", path, "--mu-water", 0.025, "--air-threshold", -900, "--gantry", 30,
+                        "--size", f"{COLS}x{ROWS}", "--pixel", PIXEL, "--pose", numbers_text(POSE), "--threads", 2)
+    assert mine.tobytes() == theirs.tobytes() and mine.max() > default.max() * 1.2
+
+
 def test_the_context_keeps_the_ct_alive(tmp_path):
     path, _ = ct_file(tmp_path)
     ctx = drr.Context(threads=2, max_cols=COLS, max_rows=ROWS, features=drr.FEATURE_SIDDON)
@@ -132,6 +148,16 @@ def test_metaimage_and_scene_bitwise_drr_render(tmp_path, drr_render):
     assert loaded.views[1].shape == (36, 24) and loaded.search == drr.symmetric_search(4, 8)
     assert loaded.features == drr.FEATURE_SIDDON | drr.FEATURE_TRILINEAR and loaded.radiographs == [None, None]
     assert loaded.output(1)["coefficients"] == [0.9, 0.01] and loaded.output(0)["mapping"] == drr.MAPPING_NONE
+    assert np.array_equal(loaded.calibration, [[-1000, 0.0], [0, 0.019], [2000, 0.04]])
+    assert (loaded.mu_water_per_mm, loaded.air_threshold_hu) == (0.0, 0.0)
+    assert repr(loaded).startswith("<drr.Scene 2 view(s), CT " + str(path))
+    with pytest.raises(IndexError):
+        loaded.output(2)
+    with pytest.raises(IndexError):
+        loaded.slab_path(-1)
+    assert loaded.slab_path(1) == str(tmp_path / "slab-view1.slab")
+    with pytest.raises(ValueError, match="register_method"):
+        loaded.config(register_method=99)
     config = loaded.config()
     assert (config["views"], config["max_cols"], config["max_rows"], config["calibration"]) == (2, COLS, 36, True)
     ct = loaded.read_ct()
@@ -199,9 +225,24 @@ def test_readers_refuse_naming_the_file_and_the_key(tmp_path):
         drr.read_ct(path, units="gray")
     with pytest.raises(ValueError, match="increase"):
         drr.read_ct(path, calibration=[(0, 0.02), (-1000, 0.0)])
+    # A curve file whose HU do not increase: the file's content refused, naming it.
+    (tmp_path / "bad_curve.csv").write_text("HU, mu_per_mm\n0, 0.02\n-1000, 0.0\n")
+    with pytest.raises(drr.FileError, match="increase") as curve:
+        drr.read_ct(path, calibration=tmp_path / "bad_curve.csv")
+    assert curve.value.filename == str(tmp_path / "bad_curve.csv")
+    with pytest.raises(drr.FileError, match="increase"):
+        drr.read_calibration_curve(tmp_path / "bad_curve.csv")
+    # Pickled (as multiprocessing sends it) with its message and file.
+    again = pickle.loads(pickle.dumps(curve.value))
+    assert (str(again), again.filename) == (str(curve.value), curve.value.filename)
+    # Arguments of the wrong type: TypeError naming them, not a bare RuntimeError.
+    ctx = drr.Context(threads=1, max_cols=COLS, max_rows=ROWS, features=drr.FEATURE_SIDDON)
+    with pytest.raises(TypeError, match="drr.CT"):
+        ctx.set_ct(np.zeros((4, 4, 4), np.int16))
+    with pytest.raises(TypeError, match="numbers"):
+        ctx.set_ct(drr.read_ct(path), isocenter_ct_mm=("a", "b", "c"))
     # A CT read through a curve needs a context with room for one; the library says so, and the
     # context keeps what it had (no volume: a render is refused as before).
-    ctx = drr.Context(threads=1, max_cols=COLS, max_rows=ROWS, features=drr.FEATURE_SIDDON)
     ctx.set_view(0, drr.view_from_gantry(1000.0, 1500.0, 0.0, COLS, ROWS, PIXEL))
     with raises_status(drr.ERR_UNSUPPORTED, "drr_set_volume"):
         ctx.set_ct(drr.read_ct(path, calibration=[(-1000, 0.0), (0, 0.02)]))

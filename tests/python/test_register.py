@@ -141,3 +141,33 @@ def test_couch_correction_undoes_the_pose():
         drr.couch_search_space(search, (7.0, 0, 0, 0, 0, 0), "4dof")
     with pytest.raises(ValueError):
         drr.couch_correction((0, 0, float("nan"), 0, 0, 0))
+    with pytest.raises(TypeError, match="numbers"):
+        drr.couch_correction("abcdef")
+
+
+def test_register_couch_four_dof_reports_the_tilt_it_leaves(scene):
+    # TRUTH is tilted (rx 1.23, ry -0.71): a 4-DoF couch's search holds rx and ry at the start's,
+    # and the search of all six from there finds the tilt, which it reports as residuals. At 128^2:
+    # the free search starts again at the coarsest level (binned 4 x 4), which 64^2 makes too
+    # coarse to find it from the held pose (it ends 3.9 degrees off, at a lower similarity).
+    _, _, hu = scene
+    n = 128
+    ctx = drr.Context(threads=2, views=2, max_cols=n, max_rows=n, features=drr.FEATURE_SIDDON | drr.FEATURE_REGISTRATION)
+    ctx.set_volume(hu, (2.5, 2.5, 2.5))
+    for k, gantry in enumerate((-45.0, 45.0)):
+        ctx.set_view(k, drr.view_from_gantry(1000.0, 1500.0, gantry, n, n, 400.0 / n))
+    radiographs = [ctx.render(k, TRUTH) for k in range(2)]
+    four = ctx.register_couch(radiographs, "4dof", measure=drr.MEASURE_GRADIENT_CORRELATION)
+    assert four.result.pose.rx_deg == 0.0 and four.result.pose.ry_deg == 0.0
+    error = np.array(four.free.pose) - np.array(TRUTH)
+    assert np.abs(error[:3]).max() < 0.25 and np.abs(error[3:]).max() < 0.25, four.free
+    tilt = drr.couch_correction(TRUTH)  # a 6-DoF couch's pitch and roll at the truth
+    assert (four.couch.dof, four.couch.pitch_deg, four.couch.roll_deg) == (4, 0.0, 0.0)
+    assert (four.couch.residual_pitch_deg, four.couch.residual_roll_deg) == pytest.approx(
+        (tilt.pitch_deg, tilt.roll_deg), abs=0.25)
+    assert abs(four.couch.residual_pitch_deg) > 0.5 and "cannot correct" in four.couch.summary
+    # Without the free search's pose the residuals are the held pose's own: none.
+    held = drr.couch_correction(four.result.pose, dof="4dof")
+    assert (held.residual_pitch_deg, held.residual_roll_deg) == (0.0, 0.0)
+    six = ctx.register_couch(radiographs, "6dof", measure=drr.MEASURE_GRADIENT_CORRELATION)
+    assert six.free is None and six.couch == drr.couch_correction(six.result.pose)

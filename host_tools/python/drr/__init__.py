@@ -12,7 +12,7 @@ drr.h's constants are here with the DRR_ prefix dropped: drr.FEATURE_SIDDON, drr
 """
 from . import _drr
 from ._couch import CouchCorrection, couch_correction
-from ._context import Context, aligned_bytes
+from ._context import Context, CouchRegistration, aligned_bytes
 from ._drr import (
     SlabAxis,
     SlabInfo,

@@ -3,11 +3,12 @@
 dataclasses, a slab built with the library's own calls, a slab loaded in chunks."""
 import dataclasses
 import os
-from typing import Optional, Sequence, Tuple
+from typing import NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import _drr
+from ._couch import CouchCorrection, couch_correction
 from ._register import RegisterParams, RegisterResult
 from ._types import Pose
 
@@ -18,6 +19,15 @@ def aligned_bytes(count: int, alignment: int = _drr.SLAB_ALIGNMENT) -> np.ndarra
     raw = np.empty(count + alignment, np.uint8)
     skip = -raw.ctypes.data % alignment
     return raw[skip : skip + count]
+
+
+class CouchRegistration(NamedTuple):
+    """What Context.register_couch found: the registration the couch acts on, its correction, and
+    for a 4-DoF couch the search of all six parameters from it whose pitch and roll are the residuals."""
+
+    result: RegisterResult
+    couch: CouchCorrection
+    free: Optional[RegisterResult]  # None for a 6-DoF couch
 
 
 class Context(_drr.Context):
@@ -32,6 +42,28 @@ class Context(_drr.Context):
         params: a RegisterParams (its defaults when None), with `fields` replacing some of its fields."""
         resolved = dataclasses.replace(params or RegisterParams(), **fields).resolved(radiographs)
         return RegisterResult.from_fields(self._register(radiographs, resolved, start))
+
+    def register_couch(
+        self,
+        radiographs: Sequence[np.ndarray],
+        dof: str = "6dof",
+        params: Optional[RegisterParams] = None,
+        start=Pose(),
+        patient_support_deg: float = 0.0,
+        **fields,
+    ) -> CouchRegistration:
+        """A registration for a couch of dof "6dof" or "4dof", as drr-register --couch makes it. For 4:
+        rx and ry held at the start's (drr.couch_search_space), so that the pose found is one the
+        couch can make, then a search of all six from it (no coarse stage), whose pitch and roll
+        are the residuals the couch cannot correct. params.search: the scene's search space."""
+        params = dataclasses.replace(params or RegisterParams(), **fields)
+        held = dataclasses.replace(params, search=_drr.couch_search_space(params.search, start, dof))
+        result = self.register(radiographs, held, start)
+        free = None
+        if dof == "4dof":
+            free = self.register(radiographs, dataclasses.replace(params, coarse_method=0), result.pose)
+        couch = couch_correction(result.pose, start, dof, patient_support_deg, free.pose if free else None)
+        return CouchRegistration(result, couch, free)
 
     def build_slab(
         self, view: int, search, focal_mm: float, image_mm: float, value_type: int = _drr.SLAB_U16

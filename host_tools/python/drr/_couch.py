@@ -27,9 +27,14 @@ class CouchCorrection:
     summary: str  # "couch: lat +2.10 mm, long -1.30, vert +0.40, rotation +1.20 deg, ..."
 
 
-def couch_correction(found, start=Pose(), dof: str = "6dof", patient_support_deg: float = 0.0) -> CouchCorrection:
+def couch_correction(
+    found, start=Pose(), dof: str = "6dof", patient_support_deg: float = 0.0, residual_from=None
+) -> CouchCorrection:
     """The couch motion that moves the patient found at pose `found` (RegisterResult.pose) back to
     `start` (where the search began: the plan), for a couch of dof "6dof" or "4dof".
-    patient_support_deg: the couch angle when the radiographs were taken. ValueError for a pose
-    that is not finite or an unknown dof."""
-    return CouchCorrection(**_drr._couch_correction(found, start, dof, patient_support_deg))
+    patient_support_deg: the couch angle when the radiographs were taken.
+    residual_from (4dof): the pose of a search of all six parameters, whose pitch and roll are what
+    the couch leaves. Without it the residuals are `found`'s own, which are zero when `found` came
+    from a 4-DoF search (rx and ry held): Context.register_couch runs both searches, as
+    drr-register --couch 4dof does. ValueError for a pose that is not finite or an unknown dof."""
+    return CouchCorrection(**_drr._couch_correction(found, start, dof, patient_support_deg, residual_from))

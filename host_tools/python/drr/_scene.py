@@ -4,7 +4,7 @@ drr._drr.Radiograph, drr._drr.Scene), with a context made from a scene as drr-re
 drr-register make theirs."""
 import dataclasses
 import os
-from typing import Optional, Union
+from typing import Optional, Sequence, Union
 
 from . import _drr
 from ._context import Context
@@ -92,16 +92,27 @@ class Scene(_drr.Scene):
         return SlabSpec(*self._slab)
 
     def context(
-        self, ct: Optional[_drr.CT] = None, slab_bytes: int = 0, register_method: Optional[int] = None
+        self,
+        ct: Optional[_drr.CT] = None,
+        slab_bytes: int = 0,
+        register_method: Optional[int] = None,
+        views: Optional[Sequence[_drr.View]] = None,
     ) -> Context:
         """A context as the tools make one for the scene: its configuration (Scene.config; with
         register_method, drr-register's), the CT (read_ct() when None) at the scene's isocentre,
-        every view with its output."""
+        every view with its output. views: instead of the scene's, as drr-register takes the
+        radiographs' own (Scene.read_radiographs(views_from_files=True): [r.view for r in them]);
+        view k keeps the scene's output where the scene has a view k."""
         if ct is None:
             ct = self.read_ct()
-        ctx = Context(**self.config(slab_bytes, register_method))
+        config = self.config(slab_bytes, register_method)
+        views = list(self.views if views is None else views)
+        if views:
+            config.update(views=len(views), max_cols=max(v.cols for v in views), max_rows=max(v.rows for v in views))
+        ctx = Context(**config)
         ctx.set_ct(ct, self.isocenter_ct_mm(ct))
-        for k, view in enumerate(self.views):
+        for k, view in enumerate(views):
             ctx.set_view(k, view)
-            ctx.set_view_output(k, **self.output(k))
+            if k < len(self.views):
+                ctx.set_view_output(k, **self.output(k))
         return ctx

@@ -60,3 +60,6 @@ class FileError(OSError):
 
     def __str__(self) -> str:
         return self.message
+
+    def __reduce__(self):  # pickled (multiprocessing) with its message and file
+        return (type(self), (self.message, self.filename))
