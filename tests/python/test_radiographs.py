@@ -4,6 +4,7 @@ and RT Image, DX and CR files written attribute by attribute with pydicom
 (host_tools/validation/write_radiograph_pydicom.py), their pixels in the attenuation sense and
 their views; a scene's radiographs checked against its views and registered."""
 import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -110,6 +111,19 @@ def test_a_scenes_radiographs_are_checked_and_registered(setup, drr_render):
     result = ctx.register([r.pixels for r in radiographs], measure=drr.MEASURE_GRADIENT_CORRELATION)
     error = np.array(result.pose) - np.array(TRUTH)
     assert result.trusted and np.abs(error[:3]).max() < 0.1 and np.abs(error[3:]).max() < 0.2, result
+    # drr-register --couch 4dof on the same files: the same searches, the same poses and couch.
+    register_exe = pathlib.Path(os.environ["DRR_RENDER_EXE"]).with_name("drr-register")
+    printed = subprocess.run([str(register_exe), "--scene", str(work / "with_files.json"), "--couch", "4dof", "--json"],
+                             check=True, capture_output=True, text=True).stdout
+    theirs = json.loads(printed)
+    mine = ctx.register_couch([r.pixels for r in radiographs], "4dof", search=with_files.search)
+    assert mine.result.evaluations == theirs["evaluations"] and mine.free.evaluations == theirs["residual_search"]["evaluations"]
+    for name, value in zip(drr.Pose._fields, mine.result.pose):
+        assert abs(value - theirs["pose"][name]) < 5e-7, name
+    for name, value in zip(drr.Pose._fields, mine.free.pose):
+        assert abs(value - theirs["residual_search"]["pose"][name]) < 5e-7, name
+    for name, value in theirs["couch"].items():
+        assert abs(getattr(mine.couch, name) - value) < 5e-7, name
     # The files' views against a scene whose lateral imager is turned 3 degrees: refused, naming
     # the attribute that explains it; views_from_files takes the files' views instead.
     text["views"][1]["gantry_deg"] = 93
