@@ -110,14 +110,9 @@ int run(const Options &o) {
     params.search = couch_search_space(scene_search, start, dof);
     drr_register_result result;
     check(drr_register(session.context(), pointers.data(), &params, &start, &result), "drr_register");
-    CouchCorrection couch = couch_correction(result.pose, start, dof);
     drr_register_result residual{};
-    if (dof == CouchDof::four) {
-        residual = free_search(session.context(), pointers, params, scene_search, result.pose);
-        const CouchCorrection free = couch_correction(residual.pose, start, dof);
-        couch.residual_pitch_deg = free.residual_pitch_deg;
-        couch.residual_roll_deg = free.residual_roll_deg;
-    }
+    if (dof == CouchDof::four) residual = free_search(session.context(), pointers, params, scene_search, result.pose);
+    const CouchCorrection couch = couch_correction(result.pose, residual.pose, start, dof);
     const std::vector<std::string> doubts = doubt_names(result.doubts);
     std::string doubt_line = "doubts: none";
     for (std::size_t k = 0; k < doubts.size(); ++k) doubt_line = (k ? doubt_line + ", " : "DOUBTED: ") + doubts[k];

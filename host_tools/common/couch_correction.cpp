@@ -88,6 +88,17 @@ CouchCorrection couch_correction(const drr_pose &found, const drr_pose &start, C
     return c;
 }
 
+CouchCorrection couch_correction(const drr_pose &found, const drr_pose &free, const drr_pose &start, CouchDof dof,
+                                 double patient_support_deg) {
+    CouchCorrection c = couch_correction(found, start, dof, patient_support_deg);
+    if (dof == CouchDof::four) {
+        const CouchCorrection left = couch_correction(free, start, dof, patient_support_deg);
+        c.residual_pitch_deg = left.residual_pitch_deg;
+        c.residual_roll_deg = left.residual_roll_deg;
+    }
+    return c;
+}
+
 Point3 couch_moved(const CouchCorrection &c, const Point3 &room) {
     const Point3 d =
         ct::times(rotation(0.0, 0.0, c.patient_support_deg), Point3{c.lateral_mm, c.longitudinal_mm, c.vertical_mm});

@@ -107,6 +107,13 @@ struct CouchCorrection {
 CouchCorrection couch_correction(const drr_pose &found, const drr_pose &start, CouchDof dof,
                                  double patient_support_deg = 0.0);
 
+// The correction a 4-DoF couch makes for the pose `found` of a registration that held rx and ry
+// (couch_search_space), with the residual pitch and roll of `free`: the pose of a search of all six
+// parameters from `found`, whose pitch and roll the couch cannot make (drr-register --couch 4dof).
+// For six degrees of freedom `free` is not read. Throws as couch_correction.
+CouchCorrection couch_correction(const drr_pose &found, const drr_pose &free, const drr_pose &start, CouchDof dof,
+                                 double patient_support_deg = 0.0);
+
 // Where the room point `room` (mm, fixed axes) of the patient is after the couch makes `c`:
 // translated by c's translations, then turned about the isocentre by c's rotation, pitch and
 // roll in the IEC order (residuals are not made). For checks and for showing a correction.

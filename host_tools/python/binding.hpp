@@ -169,6 +169,9 @@ public:
     using Shape = std::optional<std::pair<int32_t, int32_t>>;
     Shape view_shape(int index) const;
     void set_view(int32_t index, const drr_view &view);  // drr_set_view(), and the shape recorded
+    // drr_set_volume(), and `owner` (the array or drr.CT whose memory `volume` points into) kept
+    // alive in place of the one before.
+    void set_volume(const drr_volume &volume, const std::array<double, 3> &isocenter_ct_mm, const py::object &owner);
 
     tools::Session session;
     py::object volume;                            // the array whose voxels the context borrows

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "binding.hpp"
+#include "phantom/ct_volume.hpp"
 
 namespace drr::python {
 namespace {
@@ -73,23 +74,21 @@ void set_volume(Context &c, const py::object &voxels, const py::object &spacing_
         volume.calibration = curve.data();
         volume.calibration_points = int32_t(std::min<std::size_t>(curve.size(), INT32_MAX));
     }
-    // The host tools' default isocentre: the centre of the volume box, origin + D (n - 1) / 2 spacing.
+    // The host tools' default isocentre: the centre of the volume box (ct::Volume::centre_mm, no
+    // voxels needed), with drr_volume's all-zero direction read as the identity.
     std::array<double, 3> iso{};
     if (isocenter_ct_mm.is_none()) {
-        static const double identity[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-        const bool given = std::any_of(volume.direction, volume.direction + 9, [](double x) { return x != 0.0; });
-        const double *d = given ? volume.direction : identity;
-        std::array<double, 3> along{};
-        for (int k = 0; k < 3; ++k) along[k] = 0.5 * double(volume.dims[k] - 1) * spacing[k];
-        for (int r = 0; r < 3; ++r) iso[r] = origin[r] + (d[3 * r] * along[0] + d[3 * r + 1] * along[1] + d[3 * r + 2] * along[2]);
+        ct::Volume box;
+        for (int k = 0; k < 3; ++k) box.dims[std::size_t(k)] = volume.dims[k];
+        box.spacing_mm = spacing;
+        box.origin_mm = origin;
+        if (std::any_of(volume.direction, volume.direction + 9, [](double x) { return x != 0.0; }))
+            std::copy(volume.direction, volume.direction + 9, box.direction.begin());
+        iso = box.centre_mm();
     } else {
         iso = numbers<3>(isocenter_ct_mm, "isocenter_ct_mm");
     }
-    c.exclusive([&] {
-        c.session.set_volume(volume, iso.data());
-        py::gil_scoped_acquire with_gil;  // under the lock: no render sees the library's voxels unowned
-        c.volume = a;
-    });
+    c.set_volume(volume, iso, a);
 }
 
 std::vector<double> number_list(py::handle values) {

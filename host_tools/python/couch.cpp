@@ -11,15 +11,13 @@ void bind_couch(py::module_ &m) {
         "_couch_correction",
         [](const py::object &found, const py::object &start, const std::string &dof, double patient_support_deg,
            const py::object &residual_from) {
+            const drr_pose found_pose = pose_from(found), start_pose = pose_from(start);
             const tools::CouchDof couch = tools::couch_dof_from_name(dof);
-            tools::CouchCorrection c = tools::couch_correction(pose_from(found), pose_from(start), couch, patient_support_deg);
-            if (!residual_from.is_none() && couch == tools::CouchDof::four) {
-                // As drr-register: the pitch and roll left are those of the free search's pose.
-                const tools::CouchCorrection free =
-                    tools::couch_correction(pose_from(residual_from), pose_from(start), couch, patient_support_deg);
-                c.residual_pitch_deg = free.residual_pitch_deg;
-                c.residual_roll_deg = free.residual_roll_deg;
-            }
+            // With residual_from, as drr-register: the pitch and roll left are the free search's.
+            const tools::CouchCorrection c =
+                residual_from.is_none()
+                    ? tools::couch_correction(found_pose, start_pose, couch, patient_support_deg)
+                    : tools::couch_correction(found_pose, pose_from(residual_from), start_pose, couch, patient_support_deg);
             py::dict fields;
             fields["dof"] = tools::couch_dof_count(c.dof);
             fields["patient_support_deg"] = c.patient_support_deg;

@@ -131,11 +131,7 @@ void bind_ct(py::module_ &m, py::class_<Context> &context) {
             const CtInput &ct = ct_object.cast<const CtInput &>();
             const std::array<double, 3> iso =
                 isocenter_ct_mm.is_none() ? ct.in_ct_frame(ct.voxels.centre_mm()) : numbers<3>(isocenter_ct_mm, "isocenter_ct_mm");
-            c.exclusive([&] {
-                c.session.set_volume(ct.volume, iso.data());
-                py::gil_scoped_acquire with_gil;  // under the lock: no render sees the library's voxels unowned
-                c.volume = ct_object;
-            });
+            c.set_volume(ct.volume, iso, ct_object);
         },
         py::arg("ct"), py::arg("isocenter_ct_mm") = py::none(),
         "Sets a drr.CT as the tools set it (drr_set_volume with its voxels, grid and curve; no copy, the CT kept "

@@ -78,4 +78,12 @@ void Context::set_view(int32_t index, const drr_view &view) {
     });
 }
 
+void Context::set_volume(const drr_volume &v, const std::array<double, 3> &isocenter_ct_mm, const py::object &owner) {
+    exclusive([&] {
+        session.set_volume(v, isocenter_ct_mm.data());
+        py::gil_scoped_acquire with_gil;  // under the lock: no render sees the library's voxels unowned
+        volume = owner;
+    });
+}
+
 }  // namespace drr::python
